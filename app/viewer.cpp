@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/animation_state.h"
 #include "app/commands.h"
 #include "app/interaction.h"
 #include "app/panels/panels.h"
@@ -339,10 +340,12 @@ void Viewer::layout_and_panels() {
   s.ui.canvas_y = static_cast<int>(std::lround(lo.y * ps));
   s.ui.canvas_width = cw;
   s.ui.canvas_height = ch;
-  if (!framed_ && s.has_character()) {
-    frame_all(s);
+  // Frame the scene at start (unless a camera was given) and whenever a different character opens.
+  if (s.has_character() && (!framed_ || s.document.character != framed_character_)) {
+    if (framed_character_ || !framed_) frame_all(s);
     framed_ = true;
   }
+  framed_character_ = s.document.character;
   (void)resized;
 
   handle_shortcuts(s);
@@ -397,8 +400,9 @@ bool Viewer::frame() {
   AppState& s = *state_;
   if (glfwWindowShouldClose(window_)) return false;
   glfwMakeContextCurrent(window_);
+  // Sleep between events only when nothing moves on its own (binding, drags, playback, recording).
   const bool busy = s.ui.worker.busy() || s.ui.drag.active || options_.quit_after_frames > 0 || benchmarking_ ||
-                    !dropped_.empty() || options_.hidden;
+                    !dropped_.empty() || options_.hidden || s.animation.playing || animation_job_running(s);
   if (busy || idle_frames_ < 3) glfwPollEvents();
   else
     glfwWaitEventsTimeout(0.25);

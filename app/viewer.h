@@ -92,6 +92,7 @@ class Viewer {
   std::string title_;
   Revisions uploaded_;
   bool framed_ = false;
+  std::shared_ptr<const Mesh> framed_character_;
   bool imgui_ready_ = false;
   bool keep_window_image_ = false;
   render::Image last_window_image_;

@@ -26,7 +26,7 @@ cmp <(grep '^f ' "$tmp/ref.obj") <(grep '^f ' "$tmp/fbx.obj") || { echo "FAIL: f
 "$exe" export-scene --mesh "$assets/character.obj" --cage "$assets/cage.obj" -o "$tmp/scene.glb"
 "$exe" deform --fbx "$tmp/scene.glb" --pose "$tmp/pose.obj" --coords mvc -o "$tmp/glb.obj"
 cmp <(grep '^f ' "$tmp/ref.obj") <(grep '^f ' "$tmp/glb.obj") || { echo "FAIL: glb faces differ"; exit 1; }
-head -c 2000 /dev/urandom > "$tmp/bad.fbx"
+printf 'not a scene: { 3.14 "\n%.0s' $(seq 150) > "$tmp/bad.fbx"
 if "$exe" deform --fbx "$tmp/bad.fbx" --pose "$tmp/pose.obj" --coords mvc -o "$tmp/bad.obj" 2> "$tmp/err.txt"; then
   echo "FAIL: garbage accepted"; exit 1
 fi

@@ -27,7 +27,7 @@ cp "$tmp/scene.fbx" "$tmp/SCENE.FBX"
 "$exe" info "$tmp/SCENE.FBX" | grep -q "$nv_cage vertices" || { echo "FAIL: .FBX"; exit 1; }
 
 # Garbage named .fbx: non-zero exit, message naming the file.
-head -c 3000 /dev/urandom > "$tmp/bad.fbx"
+printf 'not a scene: { 3.14 "\n%.0s' $(seq 150) > "$tmp/bad.fbx"
 if "$exe" info "$tmp/bad.fbx" 2> "$tmp/err.txt"; then echo "FAIL: garbage accepted"; exit 1; fi
 grep -q "bad.fbx" "$tmp/err.txt" || { echo "FAIL: message does not name the file"; cat "$tmp/err.txt"; exit 1; }
 echo "ok"

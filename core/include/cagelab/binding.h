@@ -258,10 +258,10 @@ inline Status bind(const Mesh& character, const Mesh& cage, CoordKind kind, Bind
 
 /// The current pose of a bound character, updated incrementally while handles are dragged.
 ///
-/// Keeps float copies of the weights (the memory traffic of a re-pose is what limits it), laid out in
-/// tiles of 32 rows × all columns (W's, then Psi's for Green), each tile column-major and contiguous, so
-/// that a re-pose streams through memory once with its accumulators in registers; the posed vertices
-/// are kept in double. set_pose and move_handles apply the same linear map, so any sequence of
+/// Keeps float copies of the weights (memory traffic is what limits both updates) twice: in tiles of
+/// 32 rows × all columns (W's, then Psi's for Green), each tile column-major and contiguous, so that a
+/// re-pose streams through memory once with its accumulators in registers; and column-major, so that
+/// a drag reads just the few columns it needs sequentially. The posed vertices are kept in double. set_pose and move_handles apply the same linear map, so any sequence of
 /// incremental updates stays within double rounding of a full re-pose: nothing drifts. Compared with
 /// Binding::deform (double weights) the positions differ by the float rounding of the weights
 /// (~1e-7 of the cage size). The binding is only read during construction.
@@ -276,6 +276,7 @@ class PosedCharacter {
     ncols_ = nc_ + (kind_ == CoordKind::Green ? binding.cage_face_count() : 0);
     ntiles_ = (nv_ + kTile - 1) / kTile;
     resize_uninitialized_huge(tiles_, ntiles_ * kTile * ncols_, 1);
+    resize_uninitialized_huge(cols_, nv_, ncols_);
     const Eigen::MatrixXd& W = binding.W();
     const Eigen::MatrixXd& Psi = binding.Psi();
     parallel_blocks(ntiles_, 16, threads_, Progress{}, [&](long t0, long t1, int) {
@@ -285,7 +286,8 @@ class PosedCharacter {
         for (long j = 0; j < ncols_; ++j) {
           const double* src = j < nc_ ? W.data() + j * nv_ + r0 : Psi.data() + (j - nc_) * nv_ + r0;
           float* dst = tile + j * kTile;
-          for (long i = 0; i < m; ++i) dst[i] = static_cast<float>(src[i]);
+          float* col = cols_.data() + j * nv_ + r0;
+          for (long i = 0; i < m; ++i) dst[i] = col[i] = static_cast<float>(src[i]);
           for (long i = m; i < kTile; ++i) dst[i] = 0.0f;
         }
       }
@@ -347,10 +349,9 @@ class PosedCharacter {
       }
     }
     if (cols.empty()) return;
+    // A few columns: read them whole from the column-major copy (sequential, unlike the tiles).
     const int threads = nv_ * static_cast<long>(cols.size()) > 200000 ? threads_ : 1;
-    parallel_blocks(ntiles_, 256, threads, Progress{}, [&](long t0, long t1, int) {
-      for (long t = t0; t < t1; ++t) update_tile(t, cols, coef);
-    });
+    binding_detail::accumulate(cols_.data(), nv_, cols, coef, V_, true, threads);
   }
 
   const Eigen::MatrixXd& vertices() const { return V_; }  ///< #V×3
@@ -374,23 +375,6 @@ class PosedCharacter {
     store_tile(t, ax, ay, az, false);
   }
 
-  void update_tile(long t, const std::vector<long>& cols, const std::vector<double>& coef) {
-    const float* __restrict tile = tiles_.data() + t * kTile * ncols_;
-    alignas(64) double ax[kTile] = {}, ay[kTile] = {}, az[kTile] = {};
-    for (size_t k = 0; k < cols.size(); ++k) {
-      const float* __restrict w = tile + cols[k] * kTile;
-      const double cx = coef[3 * k], cy = coef[3 * k + 1], cz = coef[3 * k + 2];
-#pragma omp simd
-      for (long i = 0; i < kTile; ++i) {
-        const double v = static_cast<double>(w[i]);
-        ax[i] += v * cx;
-        ay[i] += v * cy;
-        az[i] += v * cz;
-      }
-    }
-    store_tile(t, ax, ay, az, true);
-  }
-
   void store_tile(long t, const double* ax, const double* ay, const double* az, bool add) {
     const long r0 = t * kTile, m = std::min(kTile, nv_ - r0);
     double* X = V_.data() + r0;
@@ -409,6 +393,7 @@ class PosedCharacter {
   Eigen::MatrixXd rest_;
   Eigen::MatrixXi CF_;
   Eigen::MatrixXf tiles_;  // ntiles × (32 × ncols) floats, see above
+  Eigen::MatrixXf cols_;   // #V × ncols floats, column-major (the same values), for move_handles
   std::vector<std::vector<long>> faces_of_;
   Eigen::MatrixXd C_;   // current pose
   Eigen::MatrixXd SN_;  // current s ⊙ N' (Green)

@@ -35,6 +35,7 @@
 #include "../status.h"
 #include "parallel_blocks.h"
 #include "simd_math.h"
+#include "store_columns.h"
 
 namespace cagelab {
 
@@ -469,15 +470,8 @@ inline Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd&
     }
     outside += out_here;
     boundary += bnd_here;
-    const long m = e - b;
-    for (long j = 0; j < nc; ++j) {
-      double* col = phi_out.data() + j * nv + b;
-      for (long i = 0; i < m; ++i) col[i] = rphi[i * nc + j];
-    }
-    for (long j = 0; j < nf; ++j) {
-      double* col = psi_out.data() + j * nv + b;
-      for (long i = 0; i < m; ++i) col[i] = rpsi[i * nf + j];
-    }
+    store_block_columns(rphi, e - b, nc, phi_out.data(), nv, b);
+    store_block_columns(rpsi, e - b, nf, psi_out.data(), nv, b);
   });
   if (!done) return Status::error("cancelled");
   Phi.swap(phi_out);

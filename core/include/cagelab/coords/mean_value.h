@@ -7,15 +7,18 @@
 ///
 /// Numerics. Ju's per-face formula is evaluated with half angles: for the unit vectors u_i from the
 /// point to the triangle's corners, sin(θ_i/2) = |u_j − u_k|/2 and cos(θ_i/2) = |u_j + u_k|/2 are exact
-/// to rounding at every angle, θ_i/2 comes from one asin of the smaller of the two (3 asin, 9 sqrt per
-/// point and face). The spherical half-angle sums sin(s), sin(s − θ_i) follow from products of those
-/// sines and cosines, the smallest of the four is recomputed from det[u1 u2 u3]² = 4 sin s Π sin(s − θ_i)
-/// (so faces seen almost edge-on, and points almost on a face, keep full relative accuracy), and the
-/// numerators θ_i − c_{i+1}θ_{i−1} − c_{i−1}θ_{i+1} are assembled from 1 ∓ c terms that never cancel.
-/// A point on a cage vertex gets that vertex's weight 1, a point on a face or edge the barycentric
-/// coordinates of that triangle; a face whose plane holds the point outside the triangle contributes 0
-/// (it is not dropped when seen from behind). All tolerances are dimensionless or relative to the
-/// cage's bounding-box diagonal.
+/// to rounding at every angle and θ_i/2 = atan2 of the two (9 sqrt and 3 inlined atan2 per point and
+/// face, one vectorised loop over the faces). The spherical half-angle sums sin(s), sin(s − θ_i) follow
+/// from products of those sines and cosines, the smallest of the four is recomputed from
+/// det[u1 u2 u3]² = 4 sin s Π sin(s − θ_i) (so faces seen almost edge-on, and points almost on a face,
+/// keep full relative accuracy), and the numerators θ_i − c_{i+1}θ_{i−1} − c_{i−1}θ_{i+1} are assembled
+/// from 1 ∓ c terms that never cancel. The rare faces whose edge line passes within 1e-4 (relative) of
+/// the point are redone in long double. A point on a cage vertex gets that vertex's weight 1, a point
+/// on a face or edge the barycentric coordinates of that triangle; a face whose plane holds the point
+/// outside the triangle contributes 0, and faces seen from behind are never dropped (Ju's skip test
+/// compares |s_i|, which the half-angle form does not even need). All tolerances are dimensionless or
+/// relative to the cage's bounding-box diagonal; linear precision W·C = V holds to ~1e-15 of the
+/// diagonal, ~1e-13 within 1e-9 of an edge.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -29,6 +32,7 @@
 #include "../status.h"
 #include "parallel_blocks.h"
 #include "simd_math.h"
+#include "store_columns.h"
 
 namespace cagelab {
 
@@ -67,6 +71,22 @@ namespace mvc_detail {
 inline double asin_small(double x) {
   const double x2 = x * x;
   return x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0))));
+}
+
+/// The smallest half-angle sine or cosine of face f seen from x (the kernel's closeness test).
+inline double min_half_angle_trig(const MeanValueCage& cage, long f, const double x[3]) {
+  Eigen::Vector3d u[3];
+  for (int k = 0; k < 3; ++k) {
+    for (int d = 0; d < 3; ++d) u[k][d] = cage.p[3 * k + d][static_cast<size_t>(f)] - x[d];
+    u[k] /= u[k].norm();
+  }
+  double m = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d& a = u[(k + 1) % 3];
+    const Eigen::Vector3d& b = u[(k + 2) % 3];
+    m = std::min(m, 0.5 * std::min((a - b).norm(), (a + b).norm()));
+  }
+  return m;
 }
 
 /// Half the sum of the angles (at the point) of the three corners of face f: π exactly on the face.
@@ -150,7 +170,7 @@ inline void face_weights_long_double(const MeanValueCage& cage, long f, const do
 }  // namespace mvc_detail
 
 /// Doubles of scratch space mean_value_point needs for a cage of `nf` faces.
-inline long mean_value_scratch_size(long nf) { return 14 * nf; }
+inline long mean_value_scratch_size(long nf) { return 3 * nf; }
 
 /// Mean value coordinates of one point x (3 doubles) with respect to the cage: writes #C weights
 /// summing to 1 into `w`. `scratch` holds at least mean_value_scratch_size(#CF) doubles.
@@ -169,28 +189,14 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
   const double* __restrict Nx = cage.n[0].data();
   const double* __restrict Ny = cage.n[1].data();
   const double* __restrict Nz = cage.n[2].data();
-  // Scratch layout (nf each): the three weights, distances, half-angle sines and cosines, the
-  // unnormalised determinant and 1 / (d1 d2 d3).
   double* __restrict w1 = scratch;
   double* __restrict w2 = scratch + nf;
   double* __restrict w3 = scratch + 2 * nf;
-  double* __restrict D1a = scratch + 3 * nf;
-  double* __restrict D2a = scratch + 4 * nf;
-  double* __restrict D3a = scratch + 5 * nf;
-  double* __restrict SA1 = scratch + 6 * nf;
-  double* __restrict SA2 = scratch + 7 * nf;
-  double* __restrict SA3 = scratch + 8 * nf;
-  double* __restrict CA1 = scratch + 9 * nf;
-  double* __restrict CA2 = scratch + 10 * nf;
-  double* __restrict CA3 = scratch + 11 * nf;
-  double* __restrict DET = scratch + 12 * nf;
-  double* __restrict INV = scratch + 13 * nf;
   double dmin = std::numeric_limits<double>::infinity();
   double amin = 1.0;
   double smax = 0.0;
 
-  // Pass 1: distances and the half angles' sines and cosines.
-#pragma omp simd reduction(min : dmin, amin)
+#pragma omp simd reduction(min : dmin, amin) reduction(max : smax)
   for (long f = 0; f < nf; ++f) {
     const double ax = P1x[f] - x0, ay = P1y[f] - x1, az = P1z[f] - x2;
     const double bx = P2x[f] - x0, by = P2y[f] - x1, bz = P2z[f] - x2;
@@ -211,25 +217,15 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     const double ca2 = 0.5 * std::sqrt((u3x + u1x) * (u3x + u1x) + (u3y + u1y) * (u3y + u1y) + (u3z + u1z) * (u3z + u1z));
     const double sa3 = 0.5 * std::sqrt((u1x - u2x) * (u1x - u2x) + (u1y - u2y) * (u1y - u2y) + (u1z - u2z) * (u1z - u2z));
     const double ca3 = 0.5 * std::sqrt((u1x + u2x) * (u1x + u2x) + (u1y + u2y) * (u1y + u2y) + (u1z + u2z) * (u1z + u2z));
-    D1a[f] = d1, D2a[f] = d2, D3a[f] = d3;
-    SA1[f] = sa1, SA2[f] = sa2, SA3[f] = sa3;
-    CA1[f] = ca1, CA2[f] = ca2, CA3[f] = ca3;
-    const double m1 = std::min(sa1, ca1), m2 = std::min(sa2, ca2), m3 = std::min(sa3, ca3);
-    amin = std::min(amin, std::min(m1, std::min(m2, m3)));
-    // det[u1 u2 u3] from the unnormalised face normal: accurate even for faces seen edge-on.
-    // (From the nearest corner: equal in exact arithmetic, accurate near corners and edges.)
+    amin = std::min(amin, std::min(std::min(std::min(sa1, ca1), std::min(sa2, ca2)), std::min(sa3, ca3)));
+    // det[u1 u2 u3] from the unnormalised face normal and the nearest corner: accurate even for faces
+    // seen edge-on and for points close to a corner (the three corners give the same value exactly).
     const double ea = Nx[f] * ax + Ny[f] * ay + Nz[f] * az, eb = Nx[f] * bx + Ny[f] * by + Nz[f] * bz;
     const double ec = Nx[f] * cx + Ny[f] * cy + Nz[f] * cz;
-    DET[f] = ((d1 <= d2) & (d1 <= d3)) ? ea : (d2 <= d3 ? eb : ec);
-    INV[f] = inv;
-    dmin = std::min(dmin, std::min(d1, std::min(d2, d3)));
-  }
-  // Pass 2: Ju's weights.
-#pragma omp simd reduction(max : smax)
-  for (long f = 0; f < nf; ++f) {
-    const double sa1 = SA1[f], sa2 = SA2[f], sa3 = SA3[f];
-    const double ca1 = CA1[f], ca2 = CA2[f], ca3 = CA3[f];
-    const double al1 = simd::atan2(sa1, ca1), al2 = simd::atan2(sa2, ca2), al3 = simd::atan2(sa3, ca3);
+    const double detr = ((d1 <= d2) & (d1 <= d3)) ? ea : (d2 <= d3 ? eb : ec);
+    const double det = detr * inv;
+    const double al1 = simd::atan2_first_quadrant(sa1, ca1), al2 = simd::atan2_first_quadrant(sa2, ca2);
+    const double al3 = simd::atan2_first_quadrant(sa3, ca3);
     const double st1 = 2.0 * sa1 * ca1, st2 = 2.0 * sa2 * ca2, st3 = 2.0 * sa3 * ca3;  // sin θ_k
     // sin(s), sin(s − θ_k) with s = al1 + al2 + al3, by the angle-sum formulas.
     const double q1 = sa1 * ca2 * ca3, q2 = ca1 * sa2 * ca3, q3 = ca1 * ca2 * sa3, q0 = sa1 * sa2 * sa3;
@@ -237,8 +233,6 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     double S1 = -q1 + q2 + q3 + q0;
     double S2 = q1 - q2 + q3 + q0;
     double S3 = q1 + q2 - q3 + q0;
-    const double detr = DET[f];
-    const double det = detr * INV[f];
     // The smallest of the four sines carries the cancellation: recompute it from det² = 4 S0 S1 S2 S3.
     const bool m01 = S0 <= S1, m23 = S2 <= S3;
     const double lo01 = m01 ? S0 : S1, hi01 = m01 ? S1 : S0;
@@ -279,12 +273,12 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     const double n1 = b1 + se2 * th3 + se3 * th2;
     const double n2 = b2 + se3 * th1 + se1 * th3;
     const double n3 = b3 + se1 * th2 + se2 * th1;
-    const double d1 = D1a[f], d2 = D2a[f], d3 = D3a[f];
     const bool ok = (detr != 0.0) & (st123 > 0.0) & (others > 0.0);
     w1[f] = ok ? st1 * n1 * d2 * d3 * id : 0.0;
     w2[f] = ok ? st2 * n2 * d3 * d1 * id : 0.0;
     w3[f] = ok ? st3 * n3 * d1 * d2 * id : 0.0;
     smax = std::max(smax, std::abs(det) <= 1e-12 ? s : 0.0);  // in the plane of this face, to rounding
+    dmin = std::min(dmin, std::min(d1, std::min(d2, d3)));
   }
 
   std::fill(w, w + nc, 0.0);
@@ -324,8 +318,7 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
   // Within 1e-4 (relative) of an edge's line, redo those few faces in long double.
   if (amin < 1e-4) {
     for (long f = 0; f < nf; ++f) {
-      if (std::min(std::min(std::min(SA1[f], CA1[f]), std::min(SA2[f], CA2[f])), std::min(SA3[f], CA3[f])) >= 1e-4)
-        continue;
+      if (mvc_detail::min_half_angle_trig(cage, f, x) >= 1e-4) continue;
       double wf[3];
       mvc_detail::face_weights_long_double(cage, f, x, wf);
       w1[f] = wf[0], w2[f] = wf[1], w3[f] = wf[2];
@@ -369,11 +362,7 @@ inline Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::Matr
       const double x[3] = {V(v, 0), V(v, 1), V(v, 2)};
       mean_value_point(cage, x, rows + (v - b) * nc, buf.data());
     }
-    const long m = e - b;
-    for (long j = 0; j < nc; ++j) {
-      double* col = out.data() + j * nv + b;
-      for (long i = 0; i < m; ++i) col[i] = rows[i * nc + j];
-    }
+    store_block_columns(rows, e - b, nc, out.data(), nv, b);
   });
   if (!done) return Status::error("cancelled");
   W.swap(out);

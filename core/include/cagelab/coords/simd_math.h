@@ -51,4 +51,21 @@ inline double atan2(double y, double x) {
   return std::copysign(a, y);
 }
 
+/// atan2(y, x) for y, x ≥ 0 (not both 0), in [0, π/2]: the first quadrant of atan2, a few operations
+/// cheaper.
+inline double atan2_first_quadrant(double y, double x) {
+  const bool swap = y > x;
+  const double mn = swap ? x : y, mx = swap ? y : x;
+  const bool big = mn > 0.41421356237309504880 * mx;
+  const double t = (big ? mn - mx : mn) / (big ? mn + mx : mx);
+  const double z = t * t;
+  const double p = ((((-8.750608600031904122785e-01 * z - 1.615753718733365076637e+01) * z - 7.500855792314704667340e+01) * z -
+                     1.228866684490136173410e+02) * z - 6.485021904942025371773e+01);
+  const double q = (((((z + 2.485846490142306297962e+01) * z + 1.650270098316988542046e+02) * z + 4.328810604912902668951e+02) * z +
+                     4.853903996359136964868e+02) * z + 1.945506571482613964425e+02);
+  double a = t + t * (z * p / q);
+  a = big ? a + (0.78539816339744830962 + 0.5 * 6.123233995736765886130e-17) : a;
+  return swap ? (1.57079632679489661923 + 6.123233995736765886130e-17) - a : a;
+}
+
 }  // namespace cagelab::simd
