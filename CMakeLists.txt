@@ -19,9 +19,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(CAGELAB_NATIVE)
   add_compile_options(-march=native)
   # GCC 12's AVX-512 intrinsics initialise `_mm512_undefined_pd()` from itself (GCC bug 105593, fixed in
-  # GCC 13), which makes every Eigen reduction warn "may be used uninitialized" on AVX-512 machines.
+  # GCC 13), which makes Eigen's reductions and square roots warn "(may be) used uninitialized" inside
+  # the intrinsics headers on AVX-512 machines.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    add_compile_options(-Wno-maybe-uninitialized)
+    add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
   endif()
 endif()
 # Vectorise the coordinate kernels' `#pragma omp simd` loops without the OpenMP runtime.

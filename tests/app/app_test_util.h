@@ -48,6 +48,7 @@ inline void open_default_scene(cagelab::app::AppState& s) {
                                                             asset("cage.obj")}));
   REQUIRE(s.scene.binding != nullptr);
   s.undo_stack.clear();
+  s.dirty = false;  // as after opening files: nothing to save yet
   s.ui.canvas_width = 800;
   s.ui.canvas_height = 600;
   s.view.camera.rotation = cagelab::render::default_camera_rotation();

@@ -110,7 +110,7 @@ TEST_CASE("rotation keeps the barycentre and the distances; scaling scales them 
   CHECK(deviation_from_core(s) < 1e-5 * scene_scale());
 }
 
-TEST_CASE("a locked cage and an empty selection refuse pose edits", "[app][deform][!mayfail]") {
+TEST_CASE("a locked cage and an empty selection refuse pose edits", "[app][deform]") {
   AppState s;
   open_default_scene(s);
   CHECK_FALSE(apply(s, TranslateSelection{Eigen::RowVector3d(1, 0, 0)}));  // nothing selected
@@ -286,7 +286,7 @@ TEST_CASE("picking and rectangle selection use the camera and the canvas size", 
   CHECK(probe_vertex(s, 1.0, 1.0) == -1);
 }
 
-TEST_CASE("mouse drags in Deform mode move the selection in the camera plane", "[app][deform][!mayfail]") {
+TEST_CASE("mouse drags in Deform mode move the selection in the camera plane", "[app][deform]") {
   AppState s;
   open_default_scene(s);
   select_handle(s, handles_by_x(s).front());
@@ -306,13 +306,14 @@ TEST_CASE("mouse drags in Deform mode move the selection in the camera plane", "
   REQUIRE(deform_drag(s, 1, 10.0, 25.0, 0, begin_gesture(s)));
   const Eigen::RowVector3d dx = selection_centroid(s) - c1;
   CHECK((dx - dx.dot(right) * right).norm() < 1e-9 * dx.norm());
-  // The wheel scales, 1% a notch.
-  select_handles(s, {handles_by_x(s)[0], handles_by_x(s)[1]}, SelectOp::Replace);
-  const Eigen::RowVector3d a = s.document.cage_pose.row(handles_by_x(s)[0]);
-  const Eigen::RowVector3d b = s.document.cage_pose.row(handles_by_x(s)[1]);
+  // The wheel scales, 1% a notch (the two handles are named before they move: scaling may reorder them by x).
+  const std::vector<int> order = handles_by_x(s);
+  const int h0 = order[0], h1 = order[1];
+  select_handles(s, {h0, h1}, SelectOp::Replace);
+  const Eigen::RowVector3d a = s.document.cage_pose.row(h0);
+  const Eigen::RowVector3d b = s.document.cage_pose.row(h1);
   REQUIRE(deform_wheel(s, 1.0, -1, 0));
-  CHECK((s.document.cage_pose.row(handles_by_x(s)[0]) - s.document.cage_pose.row(handles_by_x(s)[1])).norm() ==
-        Approx(1.01 * (a - b).norm()));
+  CHECK((s.document.cage_pose.row(h0) - s.document.cage_pose.row(h1)).norm() == Approx(1.01 * (a - b).norm()));
   CHECK(deviation_from_core(s) < 1e-5 * scene_scale());
 }
 
