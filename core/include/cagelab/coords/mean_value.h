@@ -224,8 +224,8 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     const double ec = Nx[f] * cx + Ny[f] * cy + Nz[f] * cz;
     const double detr = ((d1 <= d2) & (d1 <= d3)) ? ea : (d2 <= d3 ? eb : ec);
     const double det = detr * inv;
-    const double al1 = simd::half_angle(sa1, ca1), al2 = simd::half_angle(sa2, ca2);
-    const double al3 = simd::half_angle(sa3, ca3);
+    const double al1 = simd::atan2_first_quadrant(sa1, ca1), al2 = simd::atan2_first_quadrant(sa2, ca2);
+    const double al3 = simd::atan2_first_quadrant(sa3, ca3);
     const double st1 = 2.0 * sa1 * ca1, st2 = 2.0 * sa2 * ca2, st3 = 2.0 * sa3 * ca3;  // sin θ_k
     // sin(s), sin(s − θ_k) with s = al1 + al2 + al3, by the angle-sum formulas.
     const double q1 = sa1 * ca2 * ca3, q2 = ca1 * sa2 * ca3, q3 = ca1 * ca2 * sa3, q0 = sa1 * sa2 * sa3;
