@@ -48,8 +48,9 @@ struct AnimationJob {
 namespace {
 
 bool track_matches_cage(AppState& s) {
-  const long n = s.animation.track.cage_vertex_count();
-  if (n != 0 && n != s.cage_vertex_count() && !s.animation.track.empty()) {
+  const KeyframeTrack& track = animation_track(s);
+  const long n = track.cage_vertex_count();
+  if (n != 0 && n != s.cage_vertex_count() && !track.empty()) {
     report_error(s, "the animation is for a cage of " + std::to_string(n) + " vertices, the cage has " +
                         std::to_string(s.cage_vertex_count()) + ": load or clear the animation first");
     return false;
@@ -57,10 +58,38 @@ bool track_matches_cage(AppState& s) {
   return true;
 }
 
+/// Applies an edited copy of the document's track as one undo step (merged into `gesture` when
+/// non-zero). `edit` changes the copy and returns its Status; a failure is reported and changes nothing.
+template <class Edit>
+bool edit_track(AppState& s, Edit edit, std::uint64_t gesture = 0) {
+  auto track = std::make_shared<KeyframeTrack>(animation_track(s));
+  const Status st = edit(*track);
+  if (!st) {
+    report_error(s, st.message);
+    return false;
+  }
+  return apply(s, SetAnimation{std::move(track)}, gesture);
+}
+
 }  // namespace
 
+const KeyframeTrack& animation_track(const AppState& s) {
+  static const KeyframeTrack empty;
+  return s.document.track ? *s.document.track : empty;
+}
+
+void follow_animation_track(AppState& s) {
+  AnimationState& a = s.animation;
+  const KeyframeTrack& track = animation_track(s);
+  if (a.selected >= static_cast<long>(track.size())) a.selected = static_cast<long>(track.size()) - 1;
+  a.time = std::clamp(a.time, 0.0, track.duration());
+  if (track.size() < 2) a.playing = false;
+  if (track.empty()) a.new_key_time = -1;
+}
+
 double default_keyframe_time(const AppState& s) {
-  return s.animation.track.empty() ? 0.0 : s.animation.track.duration() + 1.0;
+  const KeyframeTrack& track = animation_track(s);
+  return track.empty() ? 0.0 : track.duration() + 1.0;
 }
 
 bool add_keyframe(AppState& s, double time) {
@@ -68,75 +97,98 @@ bool add_keyframe(AppState& s, double time) {
     report_error(s, "load a cage before adding keyframes");
     return false;
   }
-  AnimationState& a = s.animation;
-  if (a.track.empty()) {  // a fresh track for this cage, keeping the chosen interpolation
-    const Interpolation interp = a.track.interpolation();
-    a.track = KeyframeTrack(s.cage_vertex_count());
-    a.track.set_interpolation(interp);
-  }
   if (!track_matches_cage(s)) return false;
   size_t i = 0;
-  const Status st = a.track.add(time, s.document.cage_pose, &i);
-  if (!st) {
-    report_error(s, st.message);
-    return false;
-  }
-  a.selected = static_cast<long>(i);
-  a.time = time;
+  const long n = s.cage_vertex_count();
+  const Eigen::MatrixXd& pose = s.document.cage_pose;
+  const bool added = edit_track(s, [&](KeyframeTrack& t) {
+    if (t.empty()) {  // a fresh track for this cage, keeping the chosen interpolation
+      const Interpolation interp = t.interpolation();
+      t = KeyframeTrack(n);
+      t.set_interpolation(interp);
+    }
+    return t.add(time, pose, &i);
+  });
+  if (!added) return false;
+  s.animation.selected = static_cast<long>(i);
+  s.animation.time = time;
   return true;
 }
 
 bool remove_keyframe(AppState& s, size_t i) {
-  AnimationState& a = s.animation;
-  if (!a.track.remove(i)) return false;
-  if (a.selected >= static_cast<long>(a.track.size())) a.selected = static_cast<long>(a.track.size()) - 1;
-  a.time = std::min(a.time, a.track.duration());
-  return true;
+  if (i >= animation_track(s).size()) return false;
+  return edit_track(s, [&](KeyframeTrack& t) { return t.remove(i); });
 }
 
 bool set_keyframe_time(AppState& s, size_t i, double time) {
+  const KeyframeTrack& track = animation_track(s);
+  if (i < track.size() && track.keyframe(i).time == time) return true;  // unchanged: no undo step
   size_t j = 0;
-  const Status st = s.animation.track.set_time(i, time, &j);
-  if (!st) {
-    report_error(s, st.message);
-    return false;
-  }
+  if (!edit_track(s, [&](KeyframeTrack& t) { return t.set_time(i, time, &j); })) return false;
   s.animation.selected = static_cast<long>(j);
   return true;
 }
 
 bool update_keyframe_pose(AppState& s, size_t i) {
   if (!track_matches_cage(s)) return false;
-  const Status st = s.animation.track.set_pose(i, s.document.cage_pose);
-  if (!st) report_error(s, st.message);
-  return st.ok;
+  const KeyframeTrack& track = animation_track(s);
+  if (i < track.size() && track.keyframe(i).pose == s.document.cage_pose) return true;
+  const Eigen::MatrixXd& pose = s.document.cage_pose;
+  return edit_track(s, [&](KeyframeTrack& t) { return t.set_pose(i, pose); });
+}
+
+bool set_animation_interpolation(AppState& s, Interpolation interpolation) {
+  if (animation_track(s).interpolation() == interpolation) return true;
+  const std::uint64_t gesture = begin_gesture(s);
+  if (!edit_track(
+          s,
+          [&](KeyframeTrack& t) {
+            t.set_interpolation(interpolation);
+            return Status::success();
+          },
+          gesture))
+    return false;
+  seek_animation(s, s.animation.time, gesture);
+  return true;
+}
+
+bool clear_keyframes(AppState& s) {
+  const KeyframeTrack& track = animation_track(s);
+  if (track.empty()) return false;
+  KeyframeTrack cleared;
+  cleared.set_interpolation(track.interpolation());
+  if (!apply(s, SetAnimation{std::make_shared<const KeyframeTrack>(std::move(cleared))})) return false;
+  s.animation.selected = -1;
+  s.animation.time = 0;
+  return true;
 }
 
 bool seek_animation(AppState& s, double t, std::uint64_t gesture) {
   AnimationState& a = s.animation;
-  if (a.track.empty() || !s.has_cage() || a.track.cage_vertex_count() != s.cage_vertex_count()) return false;
+  const KeyframeTrack& track = animation_track(s);
+  if (track.empty() || !s.has_cage() || track.cage_vertex_count() != s.cage_vertex_count()) return false;
   if (!std::isfinite(t)) return false;
-  a.time = std::clamp(t, 0.0, a.track.duration());
-  Eigen::MatrixXd pose = a.track.sample(a.time);
+  a.time = std::clamp(t, 0.0, track.duration());
+  Eigen::MatrixXd pose = track.sample(a.time);
   if (pose == s.document.cage_pose) return true;
   return apply(s, SetCagePose{std::move(pose)}, gesture);
 }
 
 bool jump_to_keyframe(AppState& s, size_t i) {
-  if (i >= s.animation.track.size()) return false;
+  if (i >= animation_track(s).size()) return false;
   s.animation.selected = static_cast<long>(i);
-  return seek_animation(s, s.animation.track.keyframe(i).time);
+  return seek_animation(s, animation_track(s).keyframe(i).time);
 }
 
 bool next_keyframe(AppState& s) {
-  const auto& keys = s.animation.track.keyframes();
+  const auto& keys = animation_track(s).keyframes();
   for (size_t i = 0; i < keys.size(); ++i)
     if (keys[i].time > s.animation.time + kMinKeyframeGap) return jump_to_keyframe(s, i);
   return false;
 }
 
 bool previous_keyframe(AppState& s) {
-  const auto& keys = s.animation.track.keyframes();
+  const auto& keys = animation_track(s).keyframes();
   for (size_t i = keys.size(); i-- > 0;)
     if (keys[i].time < s.animation.time - kMinKeyframeGap) return jump_to_keyframe(s, i);
   return false;
@@ -148,11 +200,12 @@ void toggle_playback(AppState& s) {
     a.playing = false;
     return;
   }
-  if (a.track.size() < 2) {
+  const KeyframeTrack& track = animation_track(s);
+  if (track.size() < 2) {
     report(s, MessageLevel::Info, "add at least two keyframes to play the animation");
     return;
   }
-  if (a.time >= a.track.duration()) a.time = 0.0;
+  if (a.time >= track.duration()) a.time = 0.0;
   a.gesture = begin_gesture(s);
   a.playing = true;
   seek_animation(s, a.time, a.gesture);
@@ -161,8 +214,9 @@ void toggle_playback(AppState& s) {
 bool advance_playback(AppState& s, double dt) {
   AnimationState& a = s.animation;
   if (!a.playing) return false;
-  const double d = a.track.duration();
-  if (a.track.size() < 2 || !(d > 0)) {
+  const KeyframeTrack& track = animation_track(s);
+  const double d = track.duration();
+  if (track.size() < 2 || !(d > 0)) {
     a.playing = false;
     return false;
   }
@@ -183,33 +237,36 @@ bool load_animation(AppState& s, const std::string& path) {
     report_error(s, path + ": load a cage before its animation");
     return false;
   }
-  KeyframeTrack track(s.cage_vertex_count());
-  track.set_interpolation(s.animation.track.interpolation());
-  const Status st = read_animation(path, s.document.cage->V, track);
+  auto track = std::make_shared<KeyframeTrack>(s.cage_vertex_count());
+  track->set_interpolation(animation_track(s).interpolation());
+  const Status st = read_animation(path, s.document.cage->V, *track);
   if (!st) {
     report_error(s, st.message);
     return false;
   }
   for (const std::string& w : st.warnings) report(s, MessageLevel::Warning, w);
+  // The new track and the cage at its start: one undo step.
+  const std::uint64_t gesture = begin_gesture(s);
+  apply(s, SetAnimation{track}, gesture);
   AnimationState& a = s.animation;
-  a.track = std::move(track);
   a.playing = false;
-  a.selected = a.track.empty() ? -1 : 0;
+  a.selected = track->empty() ? -1 : 0;
   a.path = path;
   a.time = 0.0;
-  seek_animation(s, 0.0);
+  a.new_key_time = -1;
+  seek_animation(s, 0.0, gesture);
   report(s, MessageLevel::Info,
-         path + ": " + std::to_string(a.track.size()) + " keyframes over " + std::to_string(a.track.duration()) + " s");
+         path + ": " + std::to_string(track->size()) + " keyframes over " + std::to_string(track->duration()) + " s");
   return true;
 }
 
 bool save_animation(AppState& s, const std::string& path) {
-  if (!s.has_cage() || s.animation.track.empty()) {
+  if (!s.has_cage() || animation_track(s).empty()) {
     report_error(s, "no keyframes to save");
     return false;
   }
   if (!track_matches_cage(s)) return false;
-  const Status st = write_animation(path, s.animation.track, s.document.cage->V);
+  const Status st = write_animation(path, animation_track(s), s.document.cage->V);
   if (!st) {
     report_error(s, st.message);
     return false;
@@ -242,7 +299,7 @@ void cancel_animation_job(AppState& s) {
 bool start_export_frames(AppState& s) {
   AnimationState& a = s.animation;
   if (a.job) return false;
-  if (a.track.empty() || !s.has_cage()) {
+  if (animation_track(s).empty() || !s.has_cage()) {
     report_error(s, "no keyframes to export");
     return false;
   }
@@ -255,7 +312,7 @@ bool start_export_frames(AppState& s) {
   auto job = std::make_shared<AnimationJob>();
   job->kind = AnimationJob::Kind::Export;
   // Copies: the document may change while the worker runs.
-  auto track = std::make_shared<KeyframeTrack>(a.track);
+  std::shared_ptr<const KeyframeTrack> track = s.document.track;
   auto character = s.document.character ? s.document.character : std::make_shared<const Mesh>();
   auto cage = s.document.cage;
   auto binding = s.scene.binding;
@@ -283,7 +340,7 @@ bool start_export_frames(AppState& s) {
 bool start_recording(AppState& s) {
   AnimationState& a = s.animation;
   if (a.job) return false;
-  if (a.track.empty() || !s.has_cage()) {
+  if (animation_track(s).empty() || !s.has_cage()) {
     report_error(s, "no keyframes to record");
     return false;
   }
@@ -294,9 +351,9 @@ bool start_recording(AppState& s) {
   }
   auto job = std::make_shared<AnimationJob>();
   job->kind = AnimationJob::Kind::Record;
-  job->track = a.track;
+  job->track = animation_track(s);
   job->fps = a.record_fps;
-  job->frames = a.track.frame_count(a.record_fps);
+  job->frames = job->track.frame_count(a.record_fps);
   job->width = std::max(2, s.ui.canvas_width);
   job->height = std::max(2, s.ui.canvas_height);
   if (a.record_video) {

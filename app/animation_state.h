@@ -4,8 +4,10 @@
 // GL thread, one frame per UI frame at a fixed time step). Every pose change goes through
 // apply(SetCagePose), so the posed character follows the same path as any other pose edit.
 //
-// Keyframe edits are not part of the undo history (the track is not in Document); the pose changes
-// they cause are: a playback or a scrub merges into one undo step.
+// The track itself is part of the document (Document::track, shared and immutable): every keyframe
+// edit below builds an edited copy and applies it as SetAnimation, so Ctrl+Z / Ctrl+Y undo and redo
+// it like a pose edit and it marks the document dirty. A playback or a scrub merges its pose changes
+// into one undo step. The playhead, playback and selection here are view state, not undone.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -19,7 +21,6 @@ struct AppState;
 struct AnimationJob;  ///< an export or a recording in progress (animation_state.cpp)
 
 struct AnimationState {
-  KeyframeTrack track;
   double time = 0.0;  ///< playhead, seconds
   bool playing = false;
   bool loop = true;
@@ -40,6 +41,12 @@ struct AnimationState {
   std::shared_ptr<AnimationJob> job;
 };
 
+/// The document's keyframe track.
+const KeyframeTrack& animation_track(const AppState& s);
+/// Keeps the playhead, the selected keyframe and playback valid for the document's track (after an
+/// edit, an undo or a redo).
+void follow_animation_track(AppState& s);
+
 /// Where "Add keyframe" puts a key by default: last keyframe + 1 s (0 for an empty track).
 double default_keyframe_time(const AppState& s);
 /// Adds the current cage pose as a keyframe at `time`; false (with a message) when the time is taken
@@ -50,6 +57,10 @@ bool remove_keyframe(AppState& s, size_t i);
 bool set_keyframe_time(AppState& s, size_t i, double time);
 /// Replaces keyframe i's pose by the current cage pose.
 bool update_keyframe_pose(AppState& s, size_t i);
+/// Linear or smooth in-betweens; the cage follows at the playhead (one undo step for both).
+bool set_animation_interpolation(AppState& s, Interpolation interpolation);
+/// Removes every keyframe (one undo step).
+bool clear_keyframes(AppState& s);
 /// Sets the playhead to t (clamped to the timeline) and the cage pose to the track's pose there.
 /// Pose changes with the same non-zero gesture merge into one undo step.
 bool seek_animation(AppState& s, double t, std::uint64_t gesture = 0);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app/animation_state.h"
+#include "app/fbx_importer_state.h"
 #include "app/file_browser.h"
 #include "app/weights_worker.h"
 #include "cagelab/cage_check.h"
@@ -40,6 +41,9 @@ struct Document {
   std::string cage_path;
   Eigen::MatrixXd cage_pose;  ///< #C×3 current cage vertex positions
   CoordKind coords = CoordKind::MeanValue;
+  /// The animator's keyframes (never null; shared and immutable like the meshes, so edits are undone
+  /// as cheaply as poses: see animation_state.h).
+  std::shared_ptr<const KeyframeTrack> track = std::make_shared<const KeyframeTrack>();
 };
 
 /// A computed (or loaded) binding, valid for exactly this character and rest cage.
@@ -155,6 +159,7 @@ struct UiState {
   FileAction browser_action = FileAction::None;
   std::vector<std::string> recent_files;
   std::string pending_drop;  ///< a dropped mesh waiting for "character or cage?"
+  FbxImporterState fbx;      ///< the FBX importer panel's scene and picks (fbx_importer_state.h)
 
   // Background binding
   WeightsWorker worker;

@@ -1,5 +1,8 @@
 #include "app/commands.h"
 
+#include "app/fbx_importer_state.h"
+#include "app/scene_import.h"
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -27,6 +30,7 @@ struct Change {
   bool rest_cage_moved = false;  ///< the rest cage's positions changed (cage editing), same topology
   bool coords = false;
   bool pose_all = false;
+  bool animation = false;  ///< the keyframe track
   std::vector<int> moved;  ///< handles whose pose changed
 };
 
@@ -163,6 +167,12 @@ struct Executor {
     ch.cage = true;
     return true;
   }
+  bool operator()(const SetAnimation& c) {
+    if (!c.track || c.track == s.document.track) return false;
+    s.document.track = c.track;
+    ch.animation = true;
+    return true;
+  }
 };
 
 void resize_selection(AppState& s) {
@@ -196,6 +206,7 @@ void rebuild_pose(AppState& s) {
 }
 
 void update_after(AppState& s, const Change& ch) {
+  if (ch.animation) follow_animation_track(s);
   if (ch.cage || ch.character) {
     refresh_scene(s);
     return;
@@ -275,12 +286,17 @@ namespace {
 void restore(AppState& s, Document d) {
   const bool character_changed = d.character != s.document.character;
   const bool cage_changed = d.cage != s.document.cage;
+  const bool track_changed = d.track != s.document.track;
+  const bool pose_changed = d.coords != s.document.coords || d.cage_pose.rows() != s.document.cage_pose.rows() ||
+                            d.cage_pose.cols() != s.document.cage_pose.cols() || d.cage_pose != s.document.cage_pose;
   const bool topology_changed =
       !d.cage || !s.document.cage || d.cage->F.size() != s.document.cage->F.size() ||
       d.cage->vertex_count() != s.document.cage->vertex_count() || d.cage->F != s.document.cage->F;
   s.document = std::move(d);
   ++s.document_revision;
   s.dirty = true;
+  if (track_changed) follow_animation_track(s);
+  if (!character_changed && !cage_changed && !pose_changed) return;  // a keyframe edit alone
   if (character_changed || (cage_changed && topology_changed)) {
     refresh_scene(s);
     return;
@@ -407,8 +423,13 @@ void open_file(AppState& s, const std::string& path) {
     load_weights(s, path);
     return;
   }
+  if (is_scene_file(path)) {
+    start_scene_read(s, path);  // the FBX importer panel lists its meshes
+    return;
+  }
   if (!is_mesh_file(path)) {
-    report_error(s, path + ": unknown file type '" + ext + "' (meshes .obj .off .ply, weights .txt, cameras .json)");
+    report_error(s, path + ": unknown file type '" + ext +
+                        "' (meshes .obj .off .ply, scenes .fbx .glb .gltf .dae, weights .txt, cameras .json)");
     return;
   }
   if (!s.has_character()) {
@@ -483,15 +504,30 @@ bool load_scene(AppState& s, const std::string& character_path, const std::strin
     report_error(s, st.message);
     return false;
   }
-  if (!apply(s, ReplaceScene{m, character_path, c, cage_path})) {
-    report_error(s, "cannot open an empty character or cage");
+  if (!open_character_and_cage(s, m, character_path, c, cage_path)) return false;
+  s.dirty = false;  // a start-up scene is not an edit
+  return true;
+}
+
+bool open_character_and_cage(AppState& s, std::shared_ptr<const Mesh> character, const std::string& character_path,
+                             std::shared_ptr<const Mesh> cage, const std::string& cage_path,
+                             const std::string& recent) {
+  const long nv = character ? character->vertex_count() : 0, nf = character ? character->face_count() : 0;
+  if (!apply(s, ReplaceScene{std::move(character), character_path, std::move(cage), cage_path})) {
+    report_error(s, "cannot open an empty character or cage (" + character_path + ", " + cage_path + ")");
     return false;
   }
-  add_recent_file(s, character_path);
-  add_recent_file(s, cage_path);
+  if (recent.empty()) {
+    add_recent_file(s, character_path);
+    add_recent_file(s, cage_path);
+  } else {
+    add_recent_file(s, recent);
+  }
+  report(s, MessageLevel::Info,
+         "character " + file_name(character_path) + ": " + std::to_string(nv) + " vertices, " + std::to_string(nf) +
+             " triangles; cage " + file_name(cage_path) + ": " + cage_report_summary(s.scene.cage_report));
   if (!s.scene.cage_report.ok())
     report(s, MessageLevel::Warning, cage_path + ": " + cage_report_summary(s.scene.cage_report));
-  s.dirty = false;
   maybe_auto_bind(s);
   return true;
 }

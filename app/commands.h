@@ -68,9 +68,15 @@ struct ReplaceScene {
 };
 /// Reverses the orientation of every cage face (for inward-facing cages).
 struct FlipCageOrientation {};
+/// Replaces the animator's keyframe track (an edited copy: added, removed or moved keyframes, a new
+/// pose or interpolation, a loaded file). The animation_state.h functions build these.
+struct SetAnimation {
+  std::shared_ptr<const KeyframeTrack> track;
+};
 
 using Command = std::variant<TranslateSelection, RotateSelection, ScaleSelection, SetHandlePositions, SetCagePose,
-                             ResetPose, SetCoords, ReplaceCharacter, ReplaceCage, ReplaceScene, FlipCageOrientation>;
+                             ResetPose, SetCoords, ReplaceCharacter, ReplaceCage, ReplaceScene, FlipCageOrientation,
+                             SetAnimation>;
 
 /// Applies a document change. Consecutive applies with the same non-zero `gesture` (one mouse drag)
 /// make one undo step. Returns false, changing nothing, when the command cannot apply: pose edits
@@ -104,6 +110,12 @@ bool load_character(AppState& s, const std::string& path);
 bool load_cage(AppState& s, const std::string& path);
 /// Both files at once (one undo step); used at start-up and by `view --mesh --cage`.
 bool load_scene(AppState& s, const std::string& character_path, const std::string& cage_path);
+/// A character and a cage already read (both files, or two meshes of a scene file) into the document
+/// as one undo step: recent files, the cage check's warning, the status line and the background
+/// binding as when opening them one by one. `recent` is the file to remember ("" for the two paths).
+bool open_character_and_cage(AppState& s, std::shared_ptr<const Mesh> character, const std::string& character_path,
+                             std::shared_ptr<const Mesh> cage, const std::string& cage_path,
+                             const std::string& recent = "");
 /// Writes the character as shown (deformed) / the cage in its current pose.
 bool save_character(AppState& s, const std::string& path);
 bool save_cage(AppState& s, const std::string& path);

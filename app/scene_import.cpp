@@ -1156,7 +1156,8 @@ int print_scene_info(const std::string& path, std::ostream& out) {
   return 0;
 }
 
-Status write_scene_file(const std::string& path, const Mesh& character, const Mesh& cage) {
+Status write_scene_file(const std::string& path, const Mesh& character, const Mesh& cage,
+                        const std::string& character_name, const std::string& cage_name) {
   const std::string ext = io_detail::lower_extension(path);
   const char* format = ext == ".fbx" ? "fbxa" : ext == ".glb" ? "glb2" : ext == ".dae" ? "collada" : nullptr;
   if (!format) return Status::error(path + ": cannot write a scene of this type (use .fbx, .glb or .dae)");
@@ -1173,13 +1174,13 @@ Status write_scene_file(const std::string& path, const Mesh& character, const Me
   scene->mMaterials[0] = new aiMaterial;
   scene->mNumMeshes = 2;
   scene->mMeshes = new aiMesh*[2];
-  scene->mMeshes[0] = to_ai_mesh(character, "Character");
-  scene->mMeshes[1] = to_ai_mesh(cage, "Cage");
+  scene->mMeshes[0] = to_ai_mesh(character, character_name.c_str());
+  scene->mMeshes[1] = to_ai_mesh(cage, cage_name.c_str());
   scene->mRootNode->mNumChildren = 2;
   scene->mRootNode->mChildren = new aiNode*[2];
-  const char* names[2] = {"Character", "Cage"};
+  const std::string* names[2] = {&character_name, &cage_name};
   for (unsigned i = 0; i < 2; ++i) {
-    auto* n = new aiNode(names[i]);
+    auto* n = new aiNode(*names[i]);
     n->mParent = scene->mRootNode;
     n->mNumMeshes = 1;
     n->mMeshes = new unsigned[1];

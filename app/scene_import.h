@@ -104,10 +104,12 @@ Status import_scene(const std::string& path, Mesh& character, Mesh& cage, const 
 /// the cage. Returns 0, or 1 (after printing the message to stderr) when the file cannot be read.
 int print_scene_info(const std::string& path, std::ostream& out);
 
-/// Writes a scene of two nodes, `Character` and `Cage`, each holding its mesh, through assimp's
-/// exporter, atomically: .fbx as ASCII FBX 7.5 (assimp 5.2's binary FBX files are rejected by its own
-/// importer; ASCII FBX stores coordinates with 6 decimals), .glb as binary glTF 2, .dae as Collada.
-Status write_scene_file(const std::string& path, const Mesh& character, const Mesh& cage);
+/// Writes a scene of two nodes, `Character` and `Cage` (or the names given), each holding its mesh,
+/// through assimp's exporter, atomically: .fbx as ASCII FBX 7.5 (assimp 5.2's binary FBX files are
+/// rejected by its own importer; ASCII FBX stores coordinates with 6 decimals), .glb as binary glTF 2,
+/// .dae as Collada.
+Status write_scene_file(const std::string& path, const Mesh& character, const Mesh& cage,
+                        const std::string& character_name = "Character", const std::string& cage_name = "Cage");
 
 // ---- lower level: the polygon meshes FBX and Collada files store ----
 

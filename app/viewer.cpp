@@ -167,7 +167,7 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
   s.ui.auto_bind = false;
   bool loaded = false;
   if (!options.scene_path.empty()) {
-    run_file_action(s, FileAction::OpenScene, options.scene_path);
+    read_scene_for_import(s, options.scene_path);  // names that do not decide: picked in the FBX importer
     loaded = s.has_character();
   } else if (!options.character_path.empty() && !options.cage_path.empty()) {
     loaded = load_scene(s, options.character_path, options.cage_path);
@@ -418,6 +418,7 @@ bool Viewer::frame() {
     return !glfwWindowShouldClose(window_);
   }
   if (poll_weights(s)) idle_frames_ = 0;
+  if (poll_scene_read(s) || scene_read_running(s)) idle_frames_ = 0;
   if (s.ui.worker.busy()) idle_frames_ = 0;
   if (!dropped_.empty()) {
     std::vector<std::string> files;

@@ -27,7 +27,7 @@ bool input_path(const char* label, std::string& value) {
 
 void draw_keyframe_list(AppState& s) {
   AnimationState& a = s.animation;
-  const auto& keys = a.track.keyframes();
+  const auto& keys = animation_track(s).keyframes();
   if (keys.empty()) {
     ImGui::TextDisabled("No keyframes: pose the cage, then Add keyframe");
     return;
@@ -70,7 +70,8 @@ void draw_keyframe_list(AppState& s) {
 
 void draw_playback(AppState& s) {
   AnimationState& a = s.animation;
-  ImGui::BeginDisabled(a.track.empty());
+  const KeyframeTrack& track = animation_track(s);
+  ImGui::BeginDisabled(track.empty());
   if (ImGui::ArrowButton("prev", ImGuiDir_Left)) previous_keyframe(s);
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Previous keyframe");
   ImGui::SameLine();
@@ -86,22 +87,20 @@ void draw_playback(AppState& s) {
   if (ImGui::SliderFloat("##speed", &speed, 0.1f, 4.0f, "speed %.2fx")) a.speed = speed;
   float t = static_cast<float>(a.time);
   ImGui::SetNextItemWidth(-1);
-  const float d = static_cast<float>(a.track.duration());
+  const float d = static_cast<float>(track.duration());
   const bool scrubbed = ImGui::SliderFloat("##time", &t, 0.0f, d > 0 ? d : 1.0f, "%.3f s");
   if (ImGui::IsItemActivated()) a.gesture = begin_gesture(s);  // one undo step per scrub
   if (scrubbed) {
     a.playing = false;
     seek_animation(s, t, a.gesture);
   }
-  int interp = a.track.interpolation() == Interpolation::Smooth ? 1 : 0;
+  int interp = track.interpolation() == Interpolation::Smooth ? 1 : 0;
   ImGui::TextUnformatted("Interpolation");
   ImGui::SameLine();
   const bool changed = ImGui::RadioButton("Linear", &interp, 0);
   ImGui::SameLine();
-  if (ImGui::RadioButton("Smooth", &interp, 1) || changed) {
-    a.track.set_interpolation(interp ? Interpolation::Smooth : Interpolation::Linear);
-    seek_animation(s, a.time);
-  }
+  if (ImGui::RadioButton("Smooth", &interp, 1) || changed)
+    set_animation_interpolation(s, interp ? Interpolation::Smooth : Interpolation::Linear);
   ImGui::EndDisabled();
 }
 
@@ -136,7 +135,7 @@ void draw_exports(AppState& s) {
     ImGui::Checkbox("Cage", &o.cage);
     input_path("Folder##export", o.directory);
     input_path("Prefix##export", o.prefix);
-    ImGui::BeginDisabled(a.track.empty() || (!o.character && !o.cage));
+    ImGui::BeginDisabled(animation_track(s).empty() || (!o.character && !o.cage));
     if (ImGui::Button("Export", ImVec2(-1, 0))) start_export_frames(s);
     ImGui::EndDisabled();
     ImGui::TreePop();
@@ -159,9 +158,9 @@ void draw_exports(AppState& s) {
       input_path("File##record", a.record_video_path);
     else
       input_path("Folder##record", a.record_folder);
-    ImGui::TextDisabled("%ld frames at %dx%d (the canvas)", a.track.frame_count(a.record_fps), s.ui.canvas_width,
-                        s.ui.canvas_height);
-    ImGui::BeginDisabled(a.track.empty());
+    ImGui::TextDisabled("%ld frames at %dx%d (the canvas)", animation_track(s).frame_count(a.record_fps),
+                        s.ui.canvas_width, s.ui.canvas_height);
+    ImGui::BeginDisabled(animation_track(s).empty());
     if (ImGui::Button("Record", ImVec2(-1, 0))) start_recording(s);
     ImGui::EndDisabled();
     ImGui::TreePop();
@@ -202,21 +201,15 @@ void draw_animator_panel(AppState& s) {
   ImGui::SameLine();
   if (ImGui::Button("Add keyframe") && add_keyframe(s, a.new_key_time)) a.new_key_time = default_keyframe_time(s);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("The current cage pose as a keyframe at this time");
-  ImGui::BeginDisabled(a.selected < 0 || a.selected >= static_cast<long>(a.track.size()));
+  ImGui::BeginDisabled(a.selected < 0 || a.selected >= static_cast<long>(animation_track(s).size()));
   ImGui::SameLine();
   if (ImGui::Button("Update")) update_keyframe_pose(s, static_cast<size_t>(a.selected));
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Replace the selected keyframe's pose by the current cage pose");
   ImGui::EndDisabled();
   draw_keyframe_list(s);
-  ImGui::BeginDisabled(a.track.empty());
-  if (ImGui::Button("Clear all")) {
-    a.track.clear();
-    a.selected = -1;
-    a.time = 0;
-    a.playing = false;
-    a.new_key_time = -1;
-  }
+  ImGui::BeginDisabled(animation_track(s).empty());
+  if (ImGui::Button("Clear all")) clear_keyframes(s);
   ImGui::EndDisabled();
   draw_playback(s);
 
@@ -224,7 +217,7 @@ void draw_animator_panel(AppState& s) {
   input_path("File##anim", a.path);
   if (ImGui::Button("Load animation") && load_animation(s, a.path)) a.new_key_time = -1;
   ImGui::SameLine();
-  ImGui::BeginDisabled(a.track.empty());
+  ImGui::BeginDisabled(animation_track(s).empty());
   if (ImGui::Button("Save animation")) save_animation(s, a.path);
   ImGui::EndDisabled();
   ImGui::EndDisabled();

@@ -4,7 +4,6 @@
 
 #include "app/commands.h"
 #include "app/panels/panels.h"
-#include "app/scene_input.h"
 
 namespace cagelab::app {
 
@@ -71,22 +70,7 @@ void run_file_action(AppState& s, FileAction action, const std::string& path) {
     case FileAction::SaveCamera: save_camera(s, path); break;
     case FileAction::LoadPose: load_pose(s, path); break;
     case FileAction::SnapshotFolder: s.ui.snapshot.folder = path; break;
-    case FileAction::OpenScene: {
-      SceneInput in;
-      in.fbx = path;
-      auto character = std::make_shared<Mesh>();
-      auto cage = std::make_shared<Mesh>();
-      const Status st = app::load_scene(in, *character, *cage);
-      if (!st) {
-        report_error(s, st.message);
-        break;
-      }
-      if (apply(s, ReplaceScene{character, path + "#Character", cage, path + "#Cage"})) {
-        add_recent_file(s, path);
-        if (s.ui.auto_bind && s.document.coords != CoordKind::None) start_compute_weights(s, {s.document.coords});
-      }
-      break;
-    }
+    case FileAction::OpenScene: start_scene_read(s, path); break;  // the FBX importer lists its meshes
     case FileAction::None: break;
   }
 }

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <thread>
 
 #include "app/animation_state.h"
@@ -28,7 +29,7 @@ Eigen::RowVector3d two_keyframes(AppState& s) {
   REQUIRE(apply(s, SetCagePose{moved}));
   REQUIRE(default_keyframe_time(s) == 1.0);
   REQUIRE(add_keyframe(s, default_keyframe_time(s)));
-  REQUIRE(s.animation.track.size() == 2);
+  REQUIRE(animation_track(s).size() == 2);
   return d;
 }
 
@@ -55,7 +56,7 @@ TEST_CASE("keyframes come from the cage pose; seeking and jumping set the docume
 
   REQUIRE(next_keyframe(s));
   CHECK(s.animation.time == 1.0);
-  CHECK(s.document.cage_pose == s.animation.track.keyframe(1).pose);
+  CHECK(s.document.cage_pose == animation_track(s).keyframe(1).pose);
   CHECK_FALSE(next_keyframe(s));
   REQUIRE(previous_keyframe(s));
   CHECK(s.animation.time == 0.0);
@@ -68,17 +69,17 @@ TEST_CASE("keyframes come from the cage pose; seeking and jumping set the docume
   // The time is taken: refused with a message, nothing changes.
   const size_t messages = s.ui.messages.size();
   CHECK_FALSE(add_keyframe(s, 1.0));
-  CHECK(s.animation.track.size() == 2);
+  CHECK(animation_track(s).size() == 2);
   CHECK(s.ui.messages.size() == messages + 1);
 
   // Editing a time keeps the list sorted and the selection on the edited keyframe.
   REQUIRE(set_keyframe_time(s, 0, 2.0));
-  CHECK(s.animation.track.keyframe(1).time == 2.0);
+  CHECK(animation_track(s).keyframe(1).time == 2.0);
   CHECK(s.animation.selected == 1);
-  CHECK(s.animation.track.keyframe(1).pose == rest);
+  CHECK(animation_track(s).keyframe(1).pose == rest);
   REQUIRE(remove_keyframe(s, 0));
-  CHECK(s.animation.track.size() == 1);
-  CHECK(s.animation.track.keyframe(0).pose == rest);
+  CHECK(animation_track(s).size() == 1);
+  CHECK(animation_track(s).keyframe(0).pose == rest);
 }
 
 TEST_CASE("playback advances at the speed, loops or stops, and is one undo step", "[app][anim]") {
@@ -101,7 +102,7 @@ TEST_CASE("playback advances at the speed, loops or stops, and is one undo step"
   advance_playback(s, 10.0);  // past the end: stops on the last pose
   CHECK_FALSE(s.animation.playing);
   CHECK(s.animation.time == 1.0);
-  CHECK(s.document.cage_pose == s.animation.track.keyframe(1).pose);
+  CHECK(s.document.cage_pose == animation_track(s).keyframe(1).pose);
   CHECK(s.undo_stack.size() == undo_before + 1);
   REQUIRE(undo(s));
   CHECK(s.document.cage_pose == rest);
@@ -120,19 +121,19 @@ TEST_CASE("playback advances at the speed, loops or stops, and is one undo step"
 TEST_CASE("save and load an animation; a file for another cage is refused and changes nothing", "[app][anim][io]") {
   AppState s;
   two_keyframes(s);
-  s.animation.track.set_interpolation(Interpolation::Smooth);
+  set_animation_interpolation(s, Interpolation::Smooth);
   const std::string dir = cagelab_test::temp_folder("animator");
   const std::string path = dir + "/wave.txt";
   REQUIRE(save_animation(s, path));
 
   AppState t;
   cagelab_test::open_default_scene(t);
-  t.animation.track.set_interpolation(Interpolation::Smooth);
+  set_animation_interpolation(t, Interpolation::Smooth);
   REQUIRE(load_animation(t, path));
-  REQUIRE(t.animation.track.size() == 2);
-  CHECK(t.animation.track.interpolation() == Interpolation::Smooth);
-  CHECK(max_abs(t.animation.track.keyframe(1).pose - s.animation.track.keyframe(1).pose) <= 1e-6);
-  CHECK(t.document.cage_pose == t.animation.track.keyframe(0).pose);
+  REQUIRE(animation_track(t).size() == 2);
+  CHECK(animation_track(t).interpolation() == Interpolation::Smooth);
+  CHECK(max_abs(animation_track(t).keyframe(1).pose - animation_track(s).keyframe(1).pose) <= 1e-6);
+  CHECK(t.document.cage_pose == animation_track(t).keyframe(0).pose);
 
   // Malformed and other-cage files: an error message, the track and the pose unchanged.
   REQUIRE(seek_animation(t, 0.5));
@@ -141,7 +142,7 @@ TEST_CASE("save and load an animation; a file for another cage is refused and ch
     const size_t messages = t.ui.messages.size();
     CHECK_FALSE(load_animation(t, cagelab_test::test_data(bad)));
     CHECK(t.ui.messages.size() == messages + 1);
-    CHECK(t.animation.track.size() == 2);
+    CHECK(animation_track(t).size() == 2);
     CHECK(t.animation.time == 0.5);
     CHECK(t.document.cage_pose == pose);
   }
@@ -156,23 +157,23 @@ TEST_CASE("the arm animation loads for the 58-vertex arm cage only", "[app][anim
   REQUIRE(load_scene(arm, cagelab_test::shared_data("arm/arm.obj"), cagelab_test::shared_data("arm/arm_cage.obj")));
   REQUIRE(arm.cage_vertex_count() == 58);
   REQUIRE(load_animation(arm, anim));
-  CHECK(arm.animation.track.size() == 3);
-  CHECK(arm.animation.track.duration() == 3.0);
-  CHECK(arm.animation.track.frame_count(10) == 31);
+  CHECK(animation_track(arm).size() == 3);
+  CHECK(animation_track(arm).duration() == 3.0);
+  CHECK(animation_track(arm).frame_count(10) == 31);
   REQUIRE(jump_to_keyframe(arm, 1));
-  CHECK(arm.document.cage_pose == arm.animation.track.keyframe(1).pose);
+  CHECK(arm.document.cage_pose == animation_track(arm).keyframe(1).pose);
   CHECK(arm.document.cage_pose != arm.document.cage->V);
 
   AppState other;
   two_keyframes(other);
-  const KeyframeTrack before = other.animation.track;
+  const KeyframeTrack before = animation_track(other);
   const Eigen::MatrixXd pose = other.document.cage_pose;
   const size_t messages = other.ui.messages.size();
   CHECK_FALSE(load_animation(other, anim));
   REQUIRE(other.ui.messages.size() == messages + 1);
   CHECK(other.ui.messages.back().level == MessageLevel::Error);
-  CHECK(other.animation.track.size() == before.size());
-  CHECK(other.animation.track.keyframe(1).pose == before.keyframe(1).pose);
+  CHECK(animation_track(other).size() == before.size());
+  CHECK(animation_track(other).keyframe(1).pose == before.keyframe(1).pose);
   CHECK(other.document.cage_pose == pose);
 }
 
@@ -216,6 +217,78 @@ TEST_CASE("recording writes one PNG per frame at the fixed time step", "[app][an
     CHECK(img.height == 48);
   }
   CHECK_FALSE(std::filesystem::exists(frame_file_name(dir, 6)));
-  CHECK(s.document.cage_pose == s.animation.track.keyframe(1).pose);
+  CHECK(s.document.cage_pose == animation_track(s).keyframe(1).pose);
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+/// Times, poses (bit for bit) and interpolation of a track.
+void require_same_track(const KeyframeTrack& got, const KeyframeTrack& want) {
+  REQUIRE(got.size() == want.size());
+  CHECK(got.interpolation() == want.interpolation());
+  CHECK(got.cage_vertex_count() == want.cage_vertex_count());
+  for (size_t i = 0; i < got.size(); ++i) {
+    CHECK(got.keyframe(i).time == want.keyframe(i).time);
+    CHECK(got.keyframe(i).pose == want.keyframe(i).pose);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("keyframe edits are undone and redone exactly and mark the document dirty", "[app][anim]") {
+  AppState s;
+  two_keyframes(s);
+  const Eigen::MatrixXd rest = s.document.cage->V;
+  s.dirty = false;
+
+  // Every edit: one undo step; undo gives back the track before it, redo the track after it.
+  auto check_edit = [&](const char* what, const std::function<bool()>& edit) {
+    INFO(what);
+    const KeyframeTrack before = animation_track(s);
+    const size_t undo_before = s.undo_stack.size();
+    s.dirty = false;
+    REQUIRE(edit());
+    CHECK(s.dirty);
+    CHECK(s.undo_stack.size() == undo_before + 1);
+    const KeyframeTrack after = animation_track(s);
+    REQUIRE(undo(s));
+    require_same_track(animation_track(s), before);
+    REQUIRE(redo(s));
+    require_same_track(animation_track(s), after);
+    CHECK(s.animation.selected < static_cast<long>(after.size()));
+    CHECK(s.animation.time <= after.duration());
+  };
+
+  Eigen::MatrixXd bent = rest;
+  bent.col(0) *= 1.5;
+  REQUIRE(apply(s, SetCagePose{bent}));
+  check_edit("add", [&] { return add_keyframe(s, 0.5); });
+  CHECK(animation_track(s).keyframe(1).pose == bent);
+  check_edit("move", [&] { return set_keyframe_time(s, 1, 3.0); });
+  CHECK(animation_track(s).keyframe(2).time == 3.0);
+  REQUIRE(apply(s, SetCagePose{rest}));
+  check_edit("replace pose", [&] { return update_keyframe_pose(s, 2); });
+  CHECK(animation_track(s).keyframe(2).pose == rest);
+  check_edit("interpolation", [&] { return set_animation_interpolation(s, Interpolation::Smooth); });
+  check_edit("delete", [&] { return remove_keyframe(s, 0); });
+  check_edit("clear", [&] { return clear_keyframes(s); });
+  CHECK(animation_track(s).empty());
+  CHECK(s.animation.selected == -1);
+
+  // Undo walks all the way back to the two keyframes, in order.
+  while (animation_track(s).size() != 2 || animation_track(s).keyframe(1).time != 1.0) REQUIRE(undo(s));
+  CHECK(animation_track(s).keyframe(0).pose == rest);
+
+  // A refused edit adds no undo step; an unchanged time or pose adds none either.
+  const size_t undo_before = s.undo_stack.size();
+  CHECK_FALSE(add_keyframe(s, 1.0));
+  CHECK_FALSE(set_keyframe_time(s, 0, -1.0));
+  CHECK_FALSE(remove_keyframe(s, 7));
+  CHECK(set_keyframe_time(s, 1, 1.0));
+  REQUIRE(jump_to_keyframe(s, 1));
+  const size_t after_jump = s.undo_stack.size();
+  CHECK(update_keyframe_pose(s, 1));
+  CHECK(s.undo_stack.size() == after_jump);
+  CHECK(after_jump <= undo_before + 1);  // the jump's pose change only
 }

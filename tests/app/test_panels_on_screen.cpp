@@ -1,0 +1,127 @@
+// The FBX importer and the Animator drawn in a hidden viewer window: a scene whose names do not decide
+// lists its meshes; keyframes, playback and an undone keyframe edit go through the panels' frames. The
+// window images are written to $CAGELAB_SCREENSHOTS (when set) to be looked at.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "app/animation_state.h"
+#include "app/app_test_util.h"
+#include "app/fbx_importer_state.h"
+#include "app/scene_import.h"
+#include "app/viewer.h"
+#include "render/image.h"
+
+using namespace cagelab;
+using namespace cagelab::app;
+
+namespace {
+
+std::unique_ptr<Viewer> open_viewer(std::string& error) {
+  ViewerOptions o;
+  o.character_path = cagelab_test::asset("character.obj");
+  o.cage_path = cagelab_test::asset("cage.obj");
+  o.hidden = true;
+  o.use_config = false;
+  o.width = 1600;
+  o.height = 1000;
+  o.vsync = false;
+  return Viewer::create(o, error);
+}
+
+/// Draws a few frames, keeping the last window image; writes it as $CAGELAB_SCREENSHOTS/<name>.png.
+render::Image frames_and_screenshot(Viewer& v, const std::string& name, int frames = 4) {
+  v.keep_window_images(true);
+  for (int i = 0; i < frames; ++i) REQUIRE(v.frame());
+  render::Image img = v.window_image();
+  if (const char* dir = std::getenv("CAGELAB_SCREENSHOTS")) {
+    std::filesystem::create_directories(dir);
+    REQUIRE(render::write_png(std::string(dir) + "/" + name + ".png", img).ok);
+  }
+  return img;
+}
+
+void bind(Viewer& v) {
+  AppState& s = v.state();
+  int frames = 0;
+  while (s.ui.worker.busy() && frames++ < 100000) REQUIRE(v.frame());
+  REQUIRE(v.frame());
+  REQUIRE(s.scene.binding != nullptr);
+}
+
+}  // namespace
+
+TEST_CASE("the FBX importer lists a scene's meshes for a pick and imports them", "[app][io]") {
+  std::string error;
+  std::unique_ptr<Viewer> v = open_viewer(error);
+  if (!v) {
+    WARN("skipped: " << error);
+    SUCCEED();
+    return;
+  }
+  AppState& s = v->state();
+  bind(*v);
+  const std::string dir = cagelab_test::temp_folder("fbx_screen");
+  const std::string path = dir + "/props.fbx";
+  REQUIRE(write_scene_file(path, *s.document.character, *s.document.cage, "Body", "Shell").ok);
+
+  // A drop reads on the worker thread; the frames keep running meanwhile.
+  v->drop_files({path});
+  int frames = 0;
+  while ((frames < 2 || scene_read_running(s)) && frames++ < 100000) REQUIRE(v->frame());
+  REQUIRE(s.ui.fbx.scene);
+  CHECK_FALSE(s.ui.fbx.names_decide);
+  CHECK(s.document.character_path == cagelab_test::asset("character.obj"));
+  const render::Image img = frames_and_screenshot(*v, "fbx_importer_pick");
+  CHECK(img.width > 0);
+
+  s.ui.fbx.cage = 1;
+  REQUIRE(import_picked_meshes(s));
+  bind(*v);
+  frames_and_screenshot(*v, "fbx_importer_imported");
+  CHECK(s.document.cage_path == path + "#Shell");
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the Animator with keyframes, playing, and after an undone keyframe edit", "[app][anim]") {
+  std::string error;
+  std::unique_ptr<Viewer> v = open_viewer(error);
+  if (!v) {
+    WARN("skipped: " << error);
+    SUCCEED();
+    return;
+  }
+  AppState& s = v->state();
+  bind(*v);
+  s.ui.show_fbx_importer = false;  // room for the whole Animator
+  frames_and_screenshot(*v, "animator_empty");
+
+  const Eigen::MatrixXd rest = s.document.cage_pose;
+  const double lift = 0.15 * s.scene.cage_diagonal;
+  REQUIRE(add_keyframe(s, 0.0));
+  for (int k = 1; k <= 3; ++k) {
+    Eigen::MatrixXd pose = rest;
+    for (long i = 0; i < pose.rows(); ++i)
+      if (pose(i, 0) > 0) pose(i, 1) += (k % 2 ? lift : -lift) * pose(i, 0) / s.scene.cage_diagonal * 2.0;
+    REQUIRE(apply(s, SetCagePose{pose}));
+    REQUIRE(add_keyframe(s, default_keyframe_time(s)));
+  }
+  REQUIRE(jump_to_keyframe(s, 1));
+  frames_and_screenshot(*v, "animator_keyframes");
+
+  REQUIRE(set_animation_interpolation(s, Interpolation::Smooth));
+  toggle_playback(s);
+  REQUIRE(s.animation.playing);
+  advance_playback(s, 1.4);
+  frames_and_screenshot(*v, "animator_playing", 2);
+  toggle_playback(s);
+
+  REQUIRE(remove_keyframe(s, 3));
+  REQUIRE(animation_track(s).size() == 3);
+  REQUIRE(undo(s));
+  CHECK(animation_track(s).size() == 4);
+  frames_and_screenshot(*v, "animator_after_undo");
+}
