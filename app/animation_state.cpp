@@ -84,7 +84,7 @@ void follow_animation_track(AppState& s) {
   if (a.selected >= static_cast<long>(track.size())) a.selected = static_cast<long>(track.size()) - 1;
   a.time = std::clamp(a.time, 0.0, track.duration());
   if (track.size() < 2) a.playing = false;
-  if (track.empty()) a.new_key_time = -1;
+  a.new_key_time = -1;  // "Add keyframe" proposes last + 1 s again
 }
 
 double default_keyframe_time(const AppState& s) {

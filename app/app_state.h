@@ -110,6 +110,8 @@ enum class FileAction {
   OpenScene,
   LoadPose,
   SnapshotFolder,
+  LoadAnimation,
+  SaveAnimation,
 };
 
 /// A mouse drag on the canvas, latched at the press.

@@ -30,6 +30,7 @@ std::vector<FileFilter> mesh_filters() {
   return {{"Meshes (*.obj *.off *.ply)", {".obj", ".off", ".ply"}}, {"All files", {}}};
 }
 std::vector<FileFilter> weights_filters() { return {{"Weights (*.txt)", {".txt"}}, {"All files", {}}}; }
+std::vector<FileFilter> animation_filters() { return {{"Animations (*.txt)", {".txt"}}, {"All files", {}}}; }
 std::vector<FileFilter> camera_filters() { return {{"Cameras (*.json)", {".json"}}, {"All files", {}}}; }
 std::vector<FileFilter> scene_filters() {
   return {{"Scenes (*.fbx *.gltf *.glb *.dae)", {".fbx", ".gltf", ".glb", ".dae"}}, {"All files", {}}};

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "app/animation_state.h"
@@ -32,75 +33,165 @@ void draw_keyframe_list(AppState& s) {
     ImGui::TextDisabled("No keyframes: pose the cage, then Add keyframe");
     return;
   }
-  const float h = ImGui::GetTextLineHeightWithSpacing() * static_cast<float>(std::min<size_t>(keys.size(), 6) + 1);
+  // Rows hold a time field, so they are a frame high; up to 6 show before the list scrolls.
+  const float row = ImGui::GetFrameHeight() + ImGui::GetStyle().CellPadding.y * 2.0f;
+  const float h = row * static_cast<float>(std::min<size_t>(keys.size(), 6) + 1) + 2.0f;
   if (!ImGui::BeginTable("keys", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
                          ImVec2(0, h)))
     return;
-  ImGui::TableSetupColumn("#", ImGuiTableColumnFlags_WidthFixed);
+  ImGui::TableSetupColumn("#", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("000").x);
   ImGui::TableSetupColumn("time (s)");
-  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed);
+  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFrameHeight());
   ImGui::TableSetupScrollFreeze(0, 1);
   ImGui::TableHeadersRow();
   long jump = -1, remove = -1, retime = -1;
   double new_time = 0;
+  ImGui::PushStyleVar(ImGuiStyleVar_SelectableTextAlign, ImVec2(0.0f, 0.5f));
   for (size_t i = 0; i < keys.size(); ++i) {
     ImGui::PushID(static_cast<int>(i));
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);
     char label[32];
     std::snprintf(label, sizeof label, "%zu", i);
-    if (ImGui::Selectable(label, a.selected == static_cast<long>(i), ImGuiSelectableFlags_SpanAllColumns |
-                                                                          ImGuiSelectableFlags_AllowItemOverlap))
+    if (ImGui::Selectable(label, a.selected == static_cast<long>(i),
+                          ImGuiSelectableFlags_SpanAllColumns | ImGuiSelectableFlags_AllowItemOverlap,
+                          ImVec2(0, ImGui::GetFrameHeight())))
       jump = static_cast<long>(i);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Go to keyframe %zu", i);
     ImGui::TableSetColumnIndex(1);
     ImGui::SetNextItemWidth(-1);
     double t = keys[i].time;
     ImGui::InputDouble("##t", &t, 0, 0, "%.3f");
     if (ImGui::IsItemDeactivatedAfterEdit()) retime = static_cast<long>(i), new_time = t;
     ImGui::TableSetColumnIndex(2);
-    if (ImGui::SmallButton("x")) remove = static_cast<long>(i);
+    if (ImGui::Button("x", ImVec2(ImGui::GetFrameHeight(), 0))) remove = static_cast<long>(i);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Delete this keyframe");
     ImGui::PopID();
   }
+  ImGui::PopStyleVar();
   ImGui::EndTable();
   if (jump >= 0) jump_to_keyframe(s, static_cast<size_t>(jump));
   if (retime >= 0) set_keyframe_time(s, static_cast<size_t>(retime), new_time);
   if (remove >= 0) remove_keyframe(s, static_cast<size_t>(remove));
 }
 
+/// Seconds between labelled ticks so that a timeline of `duration` gets at most about 8.
+double tick_step(double duration) {
+  for (double step : {0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0})
+    if (duration / step <= 8.0) return step;
+  return 60.0 * std::ceil(duration / 480.0);
+}
+
+/// The timeline: ticks in seconds, a diamond per keyframe (the selected one highlighted) and the
+/// playhead. Click or drag to scrub (one undo step per drag); click a diamond to go to its keyframe.
+void draw_timeline(AppState& s) {
+  AnimationState& a = s.animation;
+  const std::shared_ptr<const KeyframeTrack> held = s.document.track;
+  const KeyframeTrack& track = *held;
+  const float fs = ImGui::GetFontSize();
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  const float w = std::max(ImGui::GetContentRegionAvail().x, fs * 4.0f);
+  const float h = fs * 2.6f;
+  ImGui::InvisibleButton("timeline", ImVec2(w, h));
+  const bool enabled = !track.empty();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p1(p0.x + w, p0.y + h);
+  dl->AddRectFilled(p0, p1, ImGui::GetColorU32(ImGuiCol_FrameBg), ImGui::GetStyle().FrameRounding);
+  const double d = track.duration() > 0 ? track.duration() : 1.0;
+  const float x0 = p0.x + fs * 0.7f, x1 = p1.x - fs * 0.7f;
+  const float line_y = p0.y + fs * 0.9f;
+  auto x_of = [&](double t) { return x0 + (x1 - x0) * static_cast<float>(std::clamp(t / d, 0.0, 1.0)); };
+  auto t_of = [&](float x) { return std::clamp(double(x - x0) / double(std::max(x1 - x0, 1.0f)), 0.0, 1.0) * d; };
+  const ImU32 faint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
+  dl->AddLine(ImVec2(x0, line_y), ImVec2(x1, line_y), faint, 1.0f);
+  const double step = tick_step(d);
+  char label[32];
+  for (int k = 0; k * step <= d + 1e-9; ++k) {
+    const float x = x_of(k * step);
+    dl->AddLine(ImVec2(x, line_y), ImVec2(x, line_y + fs * 0.35f), faint);
+    std::snprintf(label, sizeof label, step < 1.0 ? "%.2g" : "%.0f", k * step);
+    const float tw = ImGui::CalcTextSize(label).x;
+    dl->AddText(ImVec2(std::clamp(x - tw * 0.5f, p0.x + 2.0f, p1.x - tw - 2.0f), line_y + fs * 0.45f), faint, label);
+  }
+  // Keyframes.
+  const float r = fs * 0.38f;
+  long hovered_key = -1;
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  for (size_t i = 0; i < track.size(); ++i) {
+    const float x = x_of(track.keyframe(i).time);
+    const bool selected = a.selected == static_cast<long>(i);
+    const bool near = ImGui::IsItemHovered() && std::abs(mouse.x - x) <= r + 2.0f && std::abs(mouse.y - line_y) <= r + 4.0f;
+    if (near) hovered_key = static_cast<long>(i);
+    const ImU32 fill = selected ? IM_COL32(255, 170, 60, 255) : near ? IM_COL32(240, 240, 240, 255) : IM_COL32(190, 200, 215, 255);
+    const ImVec2 q[4] = {{x, line_y - r}, {x + r, line_y}, {x, line_y + r}, {x - r, line_y}};
+    dl->AddConvexPolyFilled(q, 4, fill);
+    dl->AddPolyline(q, 4, IM_COL32(20, 20, 20, 200), ImDrawFlags_Closed, 1.0f);
+  }
+  // Playhead.
+  if (enabled) {
+    const float x = x_of(a.time);
+    const ImU32 c = IM_COL32(255, 90, 80, 255);
+    dl->AddLine(ImVec2(x, p0.y + 2.0f), ImVec2(x, p1.y - 2.0f), c, 2.0f);
+    dl->AddTriangleFilled(ImVec2(x - r * 0.8f, p0.y + 1.0f), ImVec2(x + r * 0.8f, p0.y + 1.0f), ImVec2(x, p0.y + r), c);
+  }
+  if (!enabled) return;
+  if (ImGui::IsItemHovered()) {
+    if (hovered_key >= 0)
+      ImGui::SetTooltip("Keyframe %ld at %.3f s (click to go to it)", hovered_key, track.keyframe(static_cast<size_t>(hovered_key)).time);
+    else
+      ImGui::SetTooltip("%.3f s (click or drag to scrub)", t_of(mouse.x));
+  }
+  if (ImGui::IsItemActivated()) {
+    a.playing = false;
+    a.gesture = begin_gesture(s);  // one undo step per scrub
+    if (hovered_key >= 0) {
+      jump_to_keyframe(s, static_cast<size_t>(hovered_key));
+      return;
+    }
+  }
+  if (ImGui::IsItemActive() && (ImGui::IsItemActivated() || ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f))) {
+    a.playing = false;
+    seek_animation(s, t_of(mouse.x), a.gesture);
+  }
+}
+
 void draw_playback(AppState& s) {
   AnimationState& a = s.animation;
-  const KeyframeTrack& track = animation_track(s);
+  const std::shared_ptr<const KeyframeTrack> held = s.document.track;
+  const KeyframeTrack& track = *held;
+  draw_timeline(s);
   ImGui::BeginDisabled(track.empty());
   if (ImGui::ArrowButton("prev", ImGuiDir_Left)) previous_keyframe(s);
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Previous keyframe");
   ImGui::SameLine();
-  if (ImGui::Button(a.playing ? "Pause" : "Play")) toggle_playback(s);
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Play / pause (Return)");
+  ImGui::BeginDisabled(track.size() < 2);
+  if (ImGui::Button(a.playing ? "Pause" : "Play", ImVec2(ImGui::CalcTextSize("Pause").x + ImGui::GetStyle().FramePadding.x * 2, 0)))
+    toggle_playback(s);
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip(track.size() < 2 ? "Add two keyframes to play" : "Play / pause (Return)");
   ImGui::SameLine();
   if (ImGui::ArrowButton("next", ImGuiDir_Right)) next_keyframe(s);
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Next keyframe");
   ImGui::SameLine();
+  ImGui::AlignTextToFramePadding();
+  ImGui::Text("%.3f / %.3f s", a.time, track.duration());
+  ImGui::SameLine();
   ImGui::Checkbox("Loop", &a.loop);
+
+  const float half = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
   float speed = static_cast<float>(a.speed);
-  ImGui::SetNextItemWidth(-1);
+  ImGui::SetNextItemWidth(half);
   if (ImGui::SliderFloat("##speed", &speed, 0.1f, 4.0f, "speed %.2fx")) a.speed = speed;
-  float t = static_cast<float>(a.time);
-  ImGui::SetNextItemWidth(-1);
-  const float d = static_cast<float>(track.duration());
-  const bool scrubbed = ImGui::SliderFloat("##time", &t, 0.0f, d > 0 ? d : 1.0f, "%.3f s");
-  if (ImGui::IsItemActivated()) a.gesture = begin_gesture(s);  // one undo step per scrub
-  if (scrubbed) {
-    a.playing = false;
-    seek_animation(s, t, a.gesture);
-  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Playback speed (Ctrl+click to type)");
+  ImGui::SameLine();
   int interp = track.interpolation() == Interpolation::Smooth ? 1 : 0;
-  ImGui::TextUnformatted("Interpolation");
-  ImGui::SameLine();
-  const bool changed = ImGui::RadioButton("Linear", &interp, 0);
-  ImGui::SameLine();
-  if (ImGui::RadioButton("Smooth", &interp, 1) || changed)
+  ImGui::SetNextItemWidth(half);
+  if (ImGui::Combo("##interpolation", &interp, "Linear\0Smooth\0"))
     set_animation_interpolation(s, interp ? Interpolation::Smooth : Interpolation::Linear);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("In-betweens. Linear: straight blends of the two neighbouring keyframes (as the original "
+                      "CageLab)\nSmooth: a spline through every keyframe");
   ImGui::EndDisabled();
 }
 
@@ -178,7 +269,7 @@ void draw_animator_panel(AppState& s) {
     advance_playback(s, ImGui::GetIO().DeltaTime);
   }
 
-  if (!ImGui::CollapsingHeader("Animator")) return;
+  if (!ImGui::CollapsingHeader("Animator", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushID("animator");
   if (!s.has_cage()) {
     ImGui::TextDisabled("Load a cage to animate it");
@@ -195,31 +286,40 @@ void draw_animator_panel(AppState& s) {
   ImGui::EndDisabled();
 
   ImGui::Separator();
+  const std::shared_ptr<const KeyframeTrack> held = s.document.track;  // edits below replace the document's
+  const KeyframeTrack& track = *held;
+  ImGui::AlignTextToFramePadding();
+  ImGui::Text("Keyframes (%zu)", track.size());
+  ImGui::SameLine();
   if (a.new_key_time < 0) a.new_key_time = default_keyframe_time(s);
-  ImGui::SetNextItemWidth(100);
-  ImGui::InputDouble("s##newkey", &a.new_key_time, 0.5, 1.0, "%.3f");
+  ImGui::SetNextItemWidth(ImGui::GetFontSize() * 5.0f);
+  ImGui::InputDouble("##newkey", &a.new_key_time, 0, 0, "%.3f s");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Time of the next keyframe (seconds)");
   ImGui::SameLine();
-  if (ImGui::Button("Add keyframe") && add_keyframe(s, a.new_key_time)) a.new_key_time = default_keyframe_time(s);
+  if (ImGui::Button("Add keyframe")) add_keyframe(s, a.new_key_time);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("The current cage pose as a keyframe at this time");
-  ImGui::BeginDisabled(a.selected < 0 || a.selected >= static_cast<long>(animation_track(s).size()));
-  ImGui::SameLine();
-  if (ImGui::Button("Update")) update_keyframe_pose(s, static_cast<size_t>(a.selected));
+  draw_keyframe_list(s);
+  ImGui::BeginDisabled(a.selected < 0 || a.selected >= static_cast<long>(track.size()));
+  if (ImGui::Button("Update pose")) update_keyframe_pose(s, static_cast<size_t>(a.selected));
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Replace the selected keyframe's pose by the current cage pose");
   ImGui::EndDisabled();
-  draw_keyframe_list(s);
-  ImGui::BeginDisabled(animation_track(s).empty());
+  ImGui::SameLine();
+  ImGui::BeginDisabled(track.empty());
   if (ImGui::Button("Clear all")) clear_keyframes(s);
   ImGui::EndDisabled();
   draw_playback(s);
 
   ImGui::Separator();
-  input_path("File##anim", a.path);
-  if (ImGui::Button("Load animation") && load_animation(s, a.path)) a.new_key_time = -1;
+  if (ImGui::Button("Load animation...")) open_file_dialog(s, FileAction::LoadAnimation);
   ImGui::SameLine();
-  ImGui::BeginDisabled(animation_track(s).empty());
-  if (ImGui::Button("Save animation")) save_animation(s, a.path);
+  ImGui::BeginDisabled(track.empty());
+  if (ImGui::Button("Save animation...")) open_file_dialog(s, FileAction::SaveAnimation);
   ImGui::EndDisabled();
+  if (!a.path.empty()) {
+    ImGui::TextDisabled("%s", std::filesystem::path(a.path).filename().string().c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", a.path.c_str());
+  }
   ImGui::EndDisabled();
 
   ImGui::Separator();

@@ -2,6 +2,7 @@
 // a dropped mesh may raise (character or cage?).
 #include <filesystem>
 
+#include "app/animation_state.h"
 #include "app/commands.h"
 #include "app/panels/panels.h"
 
@@ -53,6 +54,14 @@ void open_file_dialog(AppState& s, FileAction action) {
     case FileAction::OpenScene: b.open("Open a scene", K::OpenFile, b.folder(), scene_filters()); break;
     case FileAction::LoadPose: b.open("Load a posed cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters()); break;
     case FileAction::SnapshotFolder: b.open("Snapshot folder", K::ChooseFolder, s.ui.snapshot.folder, {}); break;
+    case FileAction::LoadAnimation:
+      b.open("Load an animation", K::OpenFile, start_folder(s, s.animation.path), animation_filters());
+      break;
+    case FileAction::SaveAnimation:
+      b.open("Save the animation", K::SaveFile, start_folder(s, s.animation.path), animation_filters(),
+             s.animation.path.empty() ? stem_with(d.cage_path, "_anim.txt")
+                                      : std::filesystem::path(s.animation.path).filename().string());
+      break;
     case FileAction::None: return;
   }
   s.ui.browser_action = action;
@@ -70,6 +79,8 @@ void run_file_action(AppState& s, FileAction action, const std::string& path) {
     case FileAction::SaveCamera: save_camera(s, path); break;
     case FileAction::LoadPose: load_pose(s, path); break;
     case FileAction::SnapshotFolder: s.ui.snapshot.folder = path; break;
+    case FileAction::LoadAnimation: load_animation(s, path); break;
+    case FileAction::SaveAnimation: save_animation(s, path); break;
     case FileAction::OpenScene: start_scene_read(s, path); break;  // the FBX importer lists its meshes
     case FileAction::None: break;
   }

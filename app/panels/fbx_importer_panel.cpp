@@ -101,7 +101,13 @@ void draw_fbx_importer_panel(AppState& s) {
 
   ImGui::TextWrapped("%s", file_name(f.scene->path).c_str());
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.scene->path.c_str());
-  if (f.names_decide) {
+  std::string why;
+  const bool ok = can_import_picks(f, &why);
+  const bool in_document = ok && s.document.character_path == scene_entry_path(*f.scene, f.character) &&
+                           s.document.cage_path == scene_entry_path(*f.scene, f.cage);
+  if (in_document) {
+    ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "In the document (Import again to reload)");
+  } else if (f.names_decide) {
     ImGui::TextDisabled("Picked by the node names");
   } else {
     ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.35f, 1), "The names do not decide: pick both");
@@ -115,15 +121,10 @@ void draw_fbx_importer_panel(AppState& s) {
   }
   draw_mesh_table(s);
 
-  std::string why;
-  const bool ok = can_import_picks(f, &why);
   ImGui::BeginDisabled(!ok || reading);
   if (ImGui::Button("Import", ImVec2(-1, 0))) import_picked_meshes(s);
   ImGui::EndDisabled();
   if (!ok && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", why.c_str());
-  if (ok && s.document.character_path == scene_entry_path(*f.scene, f.character) &&
-      s.document.cage_path == scene_entry_path(*f.scene, f.cage))
-    ImGui::TextDisabled("These two are in the document");
   ImGui::PopID();
 }
 

@@ -7,6 +7,7 @@
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include <imgui_internal.h>
 
 #include "app/animation_state.h"
 #include "app/app_test_util.h"
@@ -33,15 +34,26 @@ std::unique_ptr<Viewer> open_viewer(std::string& error) {
 }
 
 /// Draws a few frames, keeping the last window image; writes it as $CAGELAB_SCREENSHOTS/<name>.png.
-render::Image frames_and_screenshot(Viewer& v, const std::string& name, int frames = 4) {
+/// `bottom`: the left column scrolled to its end (the Animator).
+render::Image frames_and_screenshot(Viewer& v, const std::string& name, int frames = 4, bool bottom = false) {
   v.keep_window_images(true);
-  for (int i = 0; i < frames; ++i) REQUIRE(v.frame());
+  for (int i = 0; i < frames; ++i) {
+    if (ImGuiWindow* w = ImGui::FindWindowByName("CageLab##left"); w && bottom) ImGui::SetScrollY(w, 1e6f);
+    REQUIRE(v.frame());
+  }
   render::Image img = v.window_image();
   if (const char* dir = std::getenv("CAGELAB_SCREENSHOTS")) {
     std::filesystem::create_directories(dir);
     REQUIRE(render::write_png(std::string(dir) + "/" + name + ".png", img).ok);
   }
   return img;
+}
+
+/// Opens a tree node of the left column, as a click would (`scope` is the panel's PushID).
+void open_tree_node(const char* scope, const char* label) {
+  ImGuiWindow* w = ImGui::FindWindowByName("CageLab##left");
+  REQUIRE(w);
+  w->StateStorage.SetInt(ImHashStr(label, 0, ImHashStr(scope, 0, w->ID)), 1);
 }
 
 void bind(Viewer& v) {
@@ -97,7 +109,7 @@ TEST_CASE("the Animator with keyframes, playing, and after an undone keyframe ed
   AppState& s = v->state();
   bind(*v);
   s.ui.show_fbx_importer = false;  // room for the whole Animator
-  frames_and_screenshot(*v, "animator_empty");
+  frames_and_screenshot(*v, "animator_empty", 4, true);
 
   const Eigen::MatrixXd rest = s.document.cage_pose;
   const double lift = 0.15 * s.scene.cage_diagonal;
@@ -110,18 +122,21 @@ TEST_CASE("the Animator with keyframes, playing, and after an undone keyframe ed
     REQUIRE(add_keyframe(s, default_keyframe_time(s)));
   }
   REQUIRE(jump_to_keyframe(s, 1));
-  frames_and_screenshot(*v, "animator_keyframes");
+  frames_and_screenshot(*v, "animator_keyframes", 4, true);
+  open_tree_node("animator", "Export frames");
+  open_tree_node("animator", "Record video");
+  frames_and_screenshot(*v, "animator_exports", 4, true);
 
   REQUIRE(set_animation_interpolation(s, Interpolation::Smooth));
   toggle_playback(s);
   REQUIRE(s.animation.playing);
   advance_playback(s, 1.4);
-  frames_and_screenshot(*v, "animator_playing", 2);
+  frames_and_screenshot(*v, "animator_playing", 2, true);
   toggle_playback(s);
 
   REQUIRE(remove_keyframe(s, 3));
   REQUIRE(animation_track(s).size() == 3);
   REQUIRE(undo(s));
   CHECK(animation_track(s).size() == 4);
-  frames_and_screenshot(*v, "animator_after_undo");
+  frames_and_screenshot(*v, "animator_after_undo", 4, true);
 }
