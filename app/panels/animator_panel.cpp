@@ -30,7 +30,9 @@ void draw_keyframe_list(AppState& s) {
   AnimationState& a = s.animation;
   const auto& keys = animation_track(s).keyframes();
   if (keys.empty()) {
-    ImGui::TextDisabled("No keyframes: pose the cage, then Add keyframe");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("No keyframes: pose the cage, then Add keyframe");
+    ImGui::PopStyleColor();
     return;
   }
   // Rows hold a time field, so they are a frame high; up to 6 show before the list scrolls.
@@ -104,6 +106,11 @@ void draw_timeline(AppState& s) {
   auto t_of = [&](float x) { return std::clamp(double(x - x0) / double(std::max(x1 - x0, 1.0f)), 0.0, 1.0) * d; };
   const ImU32 faint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
   dl->AddLine(ImVec2(x0, line_y), ImVec2(x1, line_y), faint, 1.0f);
+  if (!enabled) {
+    const char* text = "the timeline of the keyframes";
+    dl->AddText(ImVec2(x0, line_y + fs * 0.45f), faint, text);
+    return;
+  }
   const double step = tick_step(d);
   char label[32];
   for (int k = 0; k * step <= d + 1e-9; ++k) {
@@ -128,13 +135,12 @@ void draw_timeline(AppState& s) {
     dl->AddPolyline(q, 4, IM_COL32(20, 20, 20, 200), ImDrawFlags_Closed, 1.0f);
   }
   // Playhead.
-  if (enabled) {
+  {
     const float x = x_of(a.time);
     const ImU32 c = IM_COL32(255, 90, 80, 255);
     dl->AddLine(ImVec2(x, p0.y + 2.0f), ImVec2(x, p1.y - 2.0f), c, 2.0f);
     dl->AddTriangleFilled(ImVec2(x - r * 0.8f, p0.y + 1.0f), ImVec2(x + r * 0.8f, p0.y + 1.0f), ImVec2(x, p0.y + r), c);
   }
-  if (!enabled) return;
   if (ImGui::IsItemHovered()) {
     if (hovered_key >= 0)
       ImGui::SetTooltip("Keyframe %ld at %.3f s (click to go to it)", hovered_key, track.keyframe(static_cast<size_t>(hovered_key)).time);

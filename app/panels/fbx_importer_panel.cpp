@@ -28,11 +28,11 @@ void draw_mesh_table(AppState& s) {
   FbxImporterState& f = s.ui.fbx;
   const SceneFile& scene = *f.scene;
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_ScrollY |
-                                ImGuiTableFlags_SizingFixedFit;
+                                ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_NoPadOuterX;
   const float row = ImGui::GetFrameHeightWithSpacing();
   const float h = row * static_cast<float>(std::min<size_t>(scene.meshes.size(), 6) + 1);
   if (!ImGui::BeginTable("meshes", 5, flags, ImVec2(0, h))) return;
-  ImGui::TableSetupColumn("Char.");
+  ImGui::TableSetupColumn("Char");
   ImGui::TableSetupColumn("Cage");
   ImGui::TableSetupColumn("Node", ImGuiTableColumnFlags_WidthStretch);
   ImGui::TableSetupColumn("Verts");

@@ -15,14 +15,19 @@ using namespace cagelab::app;
 
 namespace {
 
+/// The default scene's meshes (to write scene files from) and a document holding it, clean (the state
+/// a user imports over).
 struct Fixture {
   Mesh character, cage;
   std::string dir;
+  AppState s;
   Fixture() {
     const auto& d = cagelab_test::default_scene();
     character = *d.character;
     cage = *d.cage;
     dir = cagelab_test::temp_folder("fbx_panel");
+    cagelab_test::open_default_scene(s);
+    s.dirty = false;
   }
   ~Fixture() {
     std::error_code ec;
@@ -47,12 +52,6 @@ void require_same_vertices(const Mesh& got, const Mesh& want) {
   CHECK(got.F == want.F);
 }
 
-/// A document holding the default scene (the state a user imports over).
-void open_default(AppState& s) {
-  cagelab_test::open_default_scene(s);
-  s.dirty = false;
-}
-
 bool has_error_naming(const AppState& s, const std::string& name) {
   for (const Message& m : s.ui.messages)
     if (m.level == MessageLevel::Error && m.text.find(name) != std::string::npos) return true;
@@ -65,8 +64,7 @@ TEST_CASE("a scene with nodes named Character and Cage imports at once, as one u
   Fixture fx;
   // Nodes named in another case: the name rules still decide.
   const std::string path = fx.write("walk.fbx", "character", "CAGE");
-  AppState s;
-  open_default(s);
+  AppState& s = fx.s;
   const auto before_character = s.document.character;
   const auto before_cage = s.document.cage;
   const size_t undo_before = s.undo_stack.size();
@@ -102,8 +100,7 @@ TEST_CASE("a scene with nodes named Character and Cage imports at once, as one u
 TEST_CASE("meshes the names do not decide wait for a pick, then import", "[app][io]") {
   Fixture fx;
   const std::string path = fx.write("props.fbx", "Body", "Shell");
-  AppState s;
-  open_default(s);
+  AppState& s = fx.s;
   const auto before_character = s.document.character;
   const size_t undo_before = s.undo_stack.size();
 
@@ -160,8 +157,7 @@ TEST_CASE("a file that cannot be read leaves the document and the mesh list unch
     std::ofstream out(bad);
     for (int i = 0; i < 150; ++i) out << "not a scene: { 3.14 \"\n";
   }
-  AppState s;
-  open_default(s);
+  AppState& s = fx.s;
   REQUIRE(read_scene_for_import(s, good));
   const auto scene = s.ui.fbx.scene;
   const auto character = s.document.character;
@@ -185,8 +181,7 @@ TEST_CASE("a file that cannot be read leaves the document and the mesh list unch
 TEST_CASE("a dropped scene file goes to the FBX importer", "[app][io]") {
   Fixture fx;
   const std::string path = fx.write("DROPPED.FBX", "Character", "Cage");
-  AppState s;
-  open_default(s);
+  AppState& s = fx.s;
   open_file(s, path);
   CHECK(s.ui.messages.empty());
   wait_scene_read(s);

@@ -10,28 +10,16 @@
 #include <imgui_internal.h>
 
 #include "app/animation_state.h"
-#include "app/app_test_util.h"
 #include "app/fbx_importer_state.h"
 #include "app/scene_import.h"
 #include "app/viewer.h"
 #include "render/image.h"
+#include "viewer_test_util.h"
 
 using namespace cagelab;
 using namespace cagelab::app;
 
 namespace {
-
-std::unique_ptr<Viewer> open_viewer(std::string& error) {
-  ViewerOptions o;
-  o.character_path = cagelab_test::asset("character.obj");
-  o.cage_path = cagelab_test::asset("cage.obj");
-  o.hidden = true;
-  o.use_config = false;
-  o.width = 1600;
-  o.height = 1000;
-  o.vsync = false;
-  return Viewer::create(o, error);
-}
 
 /// Draws a few frames, keeping the last window image; writes it as $CAGELAB_SCREENSHOTS/<name>.png.
 /// `bottom`: the left column scrolled to its end (the Animator).
@@ -67,13 +55,7 @@ void bind(Viewer& v) {
 }  // namespace
 
 TEST_CASE("the FBX importer lists a scene's meshes for a pick and imports them", "[app][io]") {
-  std::string error;
-  std::unique_ptr<Viewer> v = open_viewer(error);
-  if (!v) {
-    WARN("skipped: " << error);
-    SUCCEED();
-    return;
-  }
+  CAGELAB_OPEN_VIEWER(v, 1600, 1000);
   AppState& s = v->state();
   bind(*v);
   const std::string dir = cagelab_test::temp_folder("fbx_screen");
@@ -99,13 +81,7 @@ TEST_CASE("the FBX importer lists a scene's meshes for a pick and imports them",
 }
 
 TEST_CASE("the Animator with keyframes, playing, and after an undone keyframe edit", "[app][anim]") {
-  std::string error;
-  std::unique_ptr<Viewer> v = open_viewer(error);
-  if (!v) {
-    WARN("skipped: " << error);
-    SUCCEED();
-    return;
-  }
+  CAGELAB_OPEN_VIEWER(v, 1600, 1000);
   AppState& s = v->state();
   bind(*v);
   s.ui.show_fbx_importer = false;  // room for the whole Animator
