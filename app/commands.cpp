@@ -1,8 +1,5 @@
 #include "app/commands.h"
 
-#include "app/fbx_importer_state.h"
-#include "app/scene_import.h"
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -11,6 +8,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/fbx_importer_state.h"
+#include "app/scene_import.h"
 #include "cagelab/binding.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"

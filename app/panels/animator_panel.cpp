@@ -127,9 +127,12 @@ void draw_timeline(AppState& s) {
   for (size_t i = 0; i < track.size(); ++i) {
     const float x = x_of(track.keyframe(i).time);
     const bool selected = a.selected == static_cast<long>(i);
-    const bool near = ImGui::IsItemHovered() && std::abs(mouse.x - x) <= r + 2.0f && std::abs(mouse.y - line_y) <= r + 4.0f;
+    const bool near =
+        ImGui::IsItemHovered() && std::abs(mouse.x - x) <= r + 2.0f && std::abs(mouse.y - line_y) <= r + 4.0f;
     if (near) hovered_key = static_cast<long>(i);
-    const ImU32 fill = selected ? IM_COL32(255, 170, 60, 255) : near ? IM_COL32(240, 240, 240, 255) : IM_COL32(190, 200, 215, 255);
+    const ImU32 fill = selected ? IM_COL32(255, 170, 60, 255)
+                       : near   ? IM_COL32(240, 240, 240, 255)
+                                : IM_COL32(190, 200, 215, 255);
     const ImVec2 q[4] = {{x, line_y - r}, {x + r, line_y}, {x, line_y + r}, {x - r, line_y}};
     dl->AddConvexPolyFilled(q, 4, fill);
     dl->AddPolyline(q, 4, IM_COL32(20, 20, 20, 200), ImDrawFlags_Closed, 1.0f);
@@ -143,7 +146,8 @@ void draw_timeline(AppState& s) {
   }
   if (ImGui::IsItemHovered()) {
     if (hovered_key >= 0)
-      ImGui::SetTooltip("Keyframe %ld at %.3f s (click to go to it)", hovered_key, track.keyframe(static_cast<size_t>(hovered_key)).time);
+      ImGui::SetTooltip("Keyframe %ld at %.3f s (click to go to it)", hovered_key,
+                        track.keyframe(static_cast<size_t>(hovered_key)).time);
     else
       ImGui::SetTooltip("%.3f s (click or drag to scrub)", t_of(mouse.x));
   }
@@ -171,7 +175,8 @@ void draw_playback(AppState& s) {
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Previous keyframe");
   ImGui::SameLine();
   ImGui::BeginDisabled(track.size() < 2);
-  if (ImGui::Button(a.playing ? "Pause" : "Play", ImVec2(ImGui::CalcTextSize("Pause").x + ImGui::GetStyle().FramePadding.x * 2, 0)))
+  if (ImGui::Button(a.playing ? "Pause" : "Play",
+                    ImVec2(ImGui::CalcTextSize("Pause").x + ImGui::GetStyle().FramePadding.x * 2, 0)))
     toggle_playback(s);
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
@@ -196,8 +201,9 @@ void draw_playback(AppState& s) {
   if (ImGui::Combo("##interpolation", &interp, "Linear\0Smooth\0"))
     set_animation_interpolation(s, interp ? Interpolation::Smooth : Interpolation::Linear);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("In-betweens. Linear: straight blends of the two neighbouring keyframes (as the original "
-                      "CageLab)\nSmooth: a spline through every keyframe");
+    ImGui::SetTooltip(
+        "In-betweens. Linear: straight blends of the two neighbouring keyframes (as the original "
+        "CageLab)\nSmooth: a spline through every keyframe");
   ImGui::EndDisabled();
 }
 

@@ -93,8 +93,7 @@ void draw_fbx_importer_panel(AppState& s) {
     ImGui::PopStyleColor();
   }
   if (!f.scene) {
-    if (!reading && f.error.empty())
-      ImGui::TextDisabled("A scene with meshes named Character and Cage");
+    if (!reading && f.error.empty()) ImGui::TextDisabled("A scene with meshes named Character and Cage");
     ImGui::PopID();
     return;
   }

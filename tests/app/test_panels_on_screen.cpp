@@ -64,7 +64,7 @@ TEST_CASE("the FBX importer lists a scene's meshes for a pick and imports them",
 
   // A drop reads on the worker thread; the frames keep running meanwhile.
   v->drop_files({path});
-  REQUIRE(v->frame());  // opens the drop: the read starts
+  REQUIRE(v->frame());                                                              // opens the drop: the read starts
   if (scene_read_running(s)) frames_and_screenshot(*v, "fbx_importer_reading", 1);  // when the read is slow enough
   int frames = 0;
   while ((frames < 2 || scene_read_running(s)) && frames++ < 100000) REQUIRE(v->frame());

@@ -11,8 +11,7 @@ namespace cagelab_test {
 
 /// The viewer on assets/character.obj + cage.obj in a hidden window of `width`×`height`, without the
 /// settings in the config folder; null with `error` when there is no display.
-inline std::unique_ptr<cagelab::app::Viewer> open_test_viewer(std::string& error, int width = 1280,
-                                                              int height = 800) {
+inline std::unique_ptr<cagelab::app::Viewer> open_test_viewer(std::string& error, int width = 1280, int height = 800) {
   cagelab::app::ViewerOptions o;
   o.character_path = asset("character.obj");
   o.cage_path = asset("cage.obj");
@@ -27,11 +26,11 @@ inline std::unique_ptr<cagelab::app::Viewer> open_test_viewer(std::string& error
 }  // namespace cagelab_test
 
 /// Opens the test viewer as `v`, or skips the rest of the test case with the reason.
-#define CAGELAB_OPEN_VIEWER(v, ...)                                     \
-  std::string viewer_error_;                                            \
+#define CAGELAB_OPEN_VIEWER(v, ...)                                      \
+  std::string viewer_error_;                                             \
   auto v = cagelab_test::open_test_viewer(viewer_error_, ##__VA_ARGS__); \
-  if (!v) {                                                             \
-    WARN("skipped: " << viewer_error_);                                 \
-    SUCCEED();                                                          \
-    return;                                                             \
+  if (!v) {                                                              \
+    WARN("skipped: " << viewer_error_);                                  \
+    SUCCEED();                                                           \
+    return;                                                              \
   }
