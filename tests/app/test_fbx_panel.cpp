@@ -188,3 +188,23 @@ TEST_CASE("a dropped scene file goes to the FBX importer", "[app][io]") {
   require_same_vertices(*s.document.character, fx.character);
   require_same_vertices(*s.document.cage, fx.cage);
 }
+
+TEST_CASE("nodes without names are listed and picked by their place in the file", "[app][io]") {
+  Fixture fx;
+  const std::string path = fx.write("anonymous.fbx", "", "");
+  AppState& s = fx.s;
+  const auto before_character = s.document.character;
+  REQUIRE(read_scene_for_import(s, path));
+  FbxImporterState& f = s.ui.fbx;
+  REQUIRE(f.scene);
+  CHECK_FALSE(f.names_decide);
+  CHECK(s.document.character == before_character);
+  REQUIRE(f.scene->meshes.size() == 2);
+  f.character = 0;
+  f.cage = 1;
+  REQUIRE(import_picked_meshes(s));
+  require_same_vertices(*s.document.character, fx.character);
+  require_same_vertices(*s.document.cage, fx.cage);
+  CHECK(s.document.character_path == scene_entry_path(*f.scene, 0));
+  CHECK(s.document.character_path != s.document.cage_path);
+}
