@@ -147,6 +147,20 @@ TEST_CASE("meshes the names do not decide wait for a pick, then import", "[app][
   REQUIRE(undo(s));
   REQUIRE(undo(s));
   CHECK(s.document.character == before_character);
+
+  // Nodes without names: listed the same, and named by their place in the file once imported.
+  const std::string anonymous = fx.write("anonymous.fbx", "", "");
+  REQUIRE(read_scene_for_import(s, anonymous));
+  CHECK_FALSE(f.names_decide);
+  CHECK(s.document.character == before_character);
+  REQUIRE(f.scene->meshes.size() == 2);
+  f.character = 0;
+  f.cage = 1;
+  REQUIRE(import_picked_meshes(s));
+  require_same_vertices(*s.document.character, fx.character);
+  require_same_vertices(*s.document.cage, fx.cage);
+  CHECK(s.document.character_path == anonymous + "#mesh0");
+  CHECK(s.document.cage_path == anonymous + "#mesh1");
 }
 
 TEST_CASE("a file that cannot be read leaves the document and the mesh list unchanged", "[app][io]") {
@@ -187,24 +201,4 @@ TEST_CASE("a dropped scene file goes to the FBX importer", "[app][io]") {
   wait_scene_read(s);
   require_same_vertices(*s.document.character, fx.character);
   require_same_vertices(*s.document.cage, fx.cage);
-}
-
-TEST_CASE("nodes without names are listed and picked by their place in the file", "[app][io]") {
-  Fixture fx;
-  const std::string path = fx.write("anonymous.fbx", "", "");
-  AppState& s = fx.s;
-  const auto before_character = s.document.character;
-  REQUIRE(read_scene_for_import(s, path));
-  FbxImporterState& f = s.ui.fbx;
-  REQUIRE(f.scene);
-  CHECK_FALSE(f.names_decide);
-  CHECK(s.document.character == before_character);
-  REQUIRE(f.scene->meshes.size() == 2);
-  f.character = 0;
-  f.cage = 1;
-  REQUIRE(import_picked_meshes(s));
-  require_same_vertices(*s.document.character, fx.character);
-  require_same_vertices(*s.document.cage, fx.cage);
-  CHECK(s.document.character_path == scene_entry_path(*f.scene, 0));
-  CHECK(s.document.character_path != s.document.cage_path);
 }
