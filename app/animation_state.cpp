@@ -59,6 +59,11 @@ bool track_matches_cage(AppState& s) {
 
 }  // namespace
 
+void mark_animation_changed(AppState& s) {
+  s.dirty = true;
+  ++s.document_revision;
+}
+
 double default_keyframe_time(const AppState& s) {
   return s.animation.track.empty() ? 0.0 : s.animation.track.duration() + 1.0;
 }
@@ -83,6 +88,7 @@ bool add_keyframe(AppState& s, double time) {
   }
   a.selected = static_cast<long>(i);
   a.time = time;
+  mark_animation_changed(s);
   return true;
 }
 
@@ -91,6 +97,7 @@ bool remove_keyframe(AppState& s, size_t i) {
   if (!a.track.remove(i)) return false;
   if (a.selected >= static_cast<long>(a.track.size())) a.selected = static_cast<long>(a.track.size()) - 1;
   a.time = std::min(a.time, a.track.duration());
+  mark_animation_changed(s);
   return true;
 }
 
@@ -102,6 +109,7 @@ bool set_keyframe_time(AppState& s, size_t i, double time) {
     return false;
   }
   s.animation.selected = static_cast<long>(j);
+  mark_animation_changed(s);
   return true;
 }
 
@@ -109,6 +117,8 @@ bool update_keyframe_pose(AppState& s, size_t i) {
   if (!track_matches_cage(s)) return false;
   const Status st = s.animation.track.set_pose(i, s.document.cage_pose);
   if (!st) report_error(s, st.message);
+  else
+    mark_animation_changed(s);
   return st.ok;
 }
 
@@ -198,6 +208,7 @@ bool load_animation(AppState& s, const std::string& path) {
   a.path = path;
   a.time = 0.0;
   seek_animation(s, 0.0);
+  mark_animation_changed(s);
   report(s, MessageLevel::Info,
          path + ": " + std::to_string(a.track.size()) + " keyframes over " + std::to_string(a.track.duration()) + " s");
   return true;

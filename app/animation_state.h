@@ -40,6 +40,8 @@ struct AnimationState {
   std::shared_ptr<AnimationJob> job;
 };
 
+/// Keyframe edits are not undone but are unsaved changes of the session: marks the document dirty.
+void mark_animation_changed(AppState& s);
 /// Where "Add keyframe" puts a key by default: last keyframe + 1 s (0 for an empty track).
 double default_keyframe_time(const AppState& s);
 /// Adds the current cage pose as a keyframe at `time`; false (with a message) when the time is taken

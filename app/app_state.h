@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/animation_state.h"
@@ -106,6 +107,34 @@ enum class FileAction {
   OpenScene,
   LoadPose,
   SnapshotFolder,
+  OpenSession,
+  SaveSession,  ///< Save session as...
+};
+
+/// Something that would replace or close the document, waiting for Save / Don't save / Cancel.
+struct PendingAction {
+  enum class Kind { None, Quit, New, OpenDialog, OpenFile };
+  PendingAction() = default;
+  PendingAction(Kind k, FileAction d = FileAction::None, std::string p = {}) : kind(k), dialog(d), path(std::move(p)) {}
+  Kind kind = Kind::None;
+  FileAction dialog = FileAction::None;  ///< OpenDialog: the file browser to open
+  std::string path;                      ///< OpenFile: the file (a mesh, a scene or a session)
+};
+
+/// The session file and the safety net around it (session.h): the unsaved-changes question,
+/// autosave and recovery.
+struct SessionState {
+  std::string path;        ///< the .cagelab file the document was opened from or saved to ("": untitled)
+  PendingAction pending;   ///< asked about in the "Unsaved changes" modal while kind != None
+  bool continue_after_save = false;  ///< Save chosen for an untitled session: run `pending` once saved
+  bool quit_confirmed = false;       ///< the user chose to close with unsaved changes (or saved them)
+  bool camera_restored = false;      ///< a session set the camera: the viewer does not frame its character
+  // Autosave (every `autosave_seconds` while unsaved) into the state folder; "" disables it.
+  std::string state_folder;
+  double autosave_seconds = 120.0;
+  double dirty_since = -1.0;  ///< clock seconds of the first unsaved change after a save or autosave
+  std::uint64_t autosaved_revision = 0;
+  std::string recovery_path;  ///< an autosave left by a session that did not close cleanly, offered at start
 };
 
 /// A mouse drag on the canvas, latched at the press.
@@ -185,8 +214,9 @@ struct AppState {
   std::vector<CachedBinding> bindings;  ///< most recently used last
   std::vector<UndoEntry> undo_stack, redo_stack;
   bool dirty = false;                 ///< changed since loaded / saved
-  std::uint64_t document_revision = 0;  ///< bumped by every apply()
+  std::uint64_t document_revision = 0;  ///< bumped by every apply() and keyframe edit
   AnimationState animation;           ///< keyframes, playhead, exports (animation_state.h)
+  SessionState session;               ///< session file, autosave, recovery (session.h)
 
   AppState() = default;
   AppState(const AppState&) = delete;

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/session.h"
 #include "cagelab/binding.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
@@ -155,6 +156,19 @@ struct Executor {
     ch.character = ch.cage = true;
     return true;
   }
+  bool operator()(const ReplaceDocument& c) {
+    const Document& d = c.document;
+    const bool empty = !d.character && !d.cage;
+    if (!empty) {
+      if (!d.character || d.character->empty() || !d.cage || d.cage->empty()) return false;
+      if (d.cage_pose.rows() != d.cage->vertex_count() || d.cage_pose.cols() != 3 || !d.cage_pose.allFinite())
+        return false;
+    }
+    s.document = d;
+    if (empty) s.document.cage_pose.resize(0, 3);
+    ch.character = ch.cage = true;
+    return true;
+  }
   bool operator()(const FlipCageOrientation&) {
     if (!s.has_cage()) return false;
     auto flipped = std::make_shared<Mesh>(*s.document.cage);
@@ -225,6 +239,8 @@ void update_after(AppState& s, const Change& ch) {
 
 std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
+}  // namespace
+
 void maybe_auto_bind(AppState& s) {
   if (!s.ui.auto_bind || !s.has_character() || !s.has_cage() || s.document.coords == CoordKind::None) return;
   if (cached_binding(s, s.document.coords)) return;
@@ -233,8 +249,6 @@ void maybe_auto_bind(AppState& s) {
   poll_weights(s);
   start_compute_weights(s, {s.document.coords});
 }
-
-}  // namespace
 
 Scene::Scene() = default;
 Scene::~Scene() = default;
@@ -399,6 +413,10 @@ void open_file(AppState& s, const std::string& path) {
     report_error(s, path + ": is a folder");
     return;
   }
+  if (is_session_file(path)) {
+    open_session(s, path);
+    return;
+  }
   if (ext == ".json") {
     load_camera(s, path);
     return;
@@ -408,7 +426,7 @@ void open_file(AppState& s, const std::string& path) {
     return;
   }
   if (!is_mesh_file(path)) {
-    report_error(s, path + ": unknown file type '" + ext + "' (meshes .obj .off .ply, weights .txt, cameras .json)");
+    report_error(s, path + ": unknown file type '" + ext + "' (meshes .obj .off .ply, sessions .cagelab, weights .txt, cameras .json)");
     return;
   }
   if (!s.has_character()) {

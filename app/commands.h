@@ -68,9 +68,15 @@ struct ReplaceScene {
 };
 /// Reverses the orientation of every cage face (for inward-facing cages).
 struct FlipCageOrientation {};
+/// A whole document at once (an opened session: meshes, paths, pose and coordinates in one undo step),
+/// or an empty one (File > New). The pose must match the cage.
+struct ReplaceDocument {
+  Document document;
+};
 
 using Command = std::variant<TranslateSelection, RotateSelection, ScaleSelection, SetHandlePositions, SetCagePose,
-                             ResetPose, SetCoords, ReplaceCharacter, ReplaceCage, ReplaceScene, FlipCageOrientation>;
+                             ResetPose, SetCoords, ReplaceCharacter, ReplaceCage, ReplaceScene, FlipCageOrientation,
+                             ReplaceDocument>;
 
 /// Applies a document change. Consecutive applies with the same non-zero `gesture` (one mouse drag)
 /// make one undo step. Returns false, changing nothing, when the command cannot apply: pose edits
@@ -121,7 +127,7 @@ void add_recent_file(AppState& s, const std::string& path);
 /// Opens a dropped or recent file by its kind: a mesh with more vertices than the current cage
 /// becomes the character (so does any mesh without a character, and a smaller one without a cage
 /// becomes the cage); otherwise `ui.pending_drop` asks which it is. `.txt` loads weights, `.json`
-/// a camera.
+/// a camera, `.cagelab` a session (open_session).
 void open_file(AppState& s, const std::string& path);
 
 // ---- Weights ----
@@ -132,6 +138,9 @@ bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds);
 void cancel_compute_weights(AppState& s);
 /// Collects finished background results (call once a frame); true when the scene changed.
 bool poll_weights(AppState& s);
+/// With `ui.auto_bind` on, starts binding the document's coordinates in the background unless they are
+/// cached (a running job for an older document is cancelled first).
+void maybe_auto_bind(AppState& s);
 /// Blocks until the background job ends, then polls (tests, batch runs).
 void wait_for_weights(AppState& s);
 /// The cached binding of `kind` for the current character and cage, or null.

@@ -31,6 +31,7 @@ std::vector<FileFilter> mesh_filters() {
 }
 std::vector<FileFilter> weights_filters() { return {{"Weights (*.txt)", {".txt"}}, {"All files", {}}}; }
 std::vector<FileFilter> camera_filters() { return {{"Cameras (*.json)", {".json"}}, {"All files", {}}}; }
+std::vector<FileFilter> session_filters() { return {{"Sessions (*.cagelab)", {".cagelab"}}, {"All files", {}}}; }
 std::vector<FileFilter> scene_filters() {
   return {{"Scenes (*.fbx *.gltf *.glb *.dae)", {".fbx", ".gltf", ".glb", ".dae"}}, {"All files", {}}};
 }

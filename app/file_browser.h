@@ -59,5 +59,6 @@ std::vector<FileFilter> mesh_filters();     ///< OBJ, OFF, PLY, then all files
 std::vector<FileFilter> weights_filters();  ///< .txt
 std::vector<FileFilter> camera_filters();   ///< .json
 std::vector<FileFilter> scene_filters();    ///< FBX, glTF, GLB, Collada
+std::vector<FileFilter> session_filters();  ///< .cagelab
 
 }  // namespace cagelab::app

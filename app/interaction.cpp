@@ -9,6 +9,7 @@
 #include "app/commands.h"
 #include "app/panels/panels.h"
 #include "app/picking.h"
+#include "app/session.h"
 
 namespace cagelab::app {
 
@@ -94,8 +95,13 @@ void handle_shortcuts(AppState& s) {
     }
     if (pressed(GLFW_KEY_Y)) redo(s);
     if (pressed(GLFW_KEY_A)) select_all(s);
-    if (pressed(GLFW_KEY_O)) open_file_dialog(s, FileAction::OpenCharacter);
-    if (pressed(GLFW_KEY_S) && s.has_character()) open_file_dialog(s, FileAction::SaveCharacter);
+    if (pressed(GLFW_KEY_O)) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCharacter});
+    if (pressed(GLFW_KEY_N)) request(s, {PendingAction::Kind::New});
+    if (pressed(GLFW_KEY_S) && s.has_character() && s.has_cage()) {
+      if (shift) open_file_dialog(s, FileAction::SaveSession);
+      else
+        save_session_or_ask(s);
+    }
     if (pressed(GLFW_KEY_Q)) s.ui.quit_requested = true;
     return;
   }

@@ -3,6 +3,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // ErrorCheckEndFrameRecover
 
 #include "render/gl.h"
 #define GLFW_INCLUDE_NONE
@@ -19,6 +20,7 @@
 #include "app/commands.h"
 #include "app/interaction.h"
 #include "app/panels/panels.h"
+#include "app/session.h"
 #include "app/settings.h"
 #include "render/canvas.h"
 #include "render/gl_context.h"
@@ -166,14 +168,16 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
   const bool auto_bind = s.ui.auto_bind;
   s.ui.auto_bind = false;
   bool loaded = false;
-  if (!options.scene_path.empty()) {
+  if (!options.session_path.empty()) {
+    loaded = open_session(s, options.session_path);
+  } else if (!options.scene_path.empty()) {
     run_file_action(s, FileAction::OpenScene, options.scene_path);
     loaded = s.has_character();
   } else if (!options.character_path.empty() && !options.cage_path.empty()) {
     loaded = load_scene(s, options.character_path, options.cage_path);
   }
   s.ui.auto_bind = auto_bind;
-  if (loaded) {
+  if (loaded && options.session_path.empty()) {
     if (!options.weights_path.empty()) load_weights(s, options.weights_path);
     if (!s.scene.binding && s.document.coords != CoordKind::None) start_compute_weights(s, {s.document.coords});
     if (!options.pose_path.empty()) load_pose(s, options.pose_path);
@@ -181,6 +185,7 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
   if (!options.camera_path.empty() && load_camera(s, options.camera_path)) v->framed_ = true;
   s.dirty = false;
   s.undo_stack.clear();
+  if (options.use_config) start_autosave(s, state_folder(), autosave_interval_seconds());
   v->update_title();
   return v;
 }
@@ -189,6 +194,7 @@ Viewer::~Viewer() {
   if (state_) {
     state_->ui.worker.cancel();
     state_->ui.worker.wait();
+    note_clean_exit(*state_);
     if (options_.use_config && !config_folder_.empty()) {
       const Status st = save_settings(config_folder_, *state_);
       if (!st) std::cerr << "cagelab: warning: " << st.message << "\n";
@@ -211,7 +217,9 @@ void Viewer::drop_files(const std::vector<std::string>& paths) {
 void Viewer::update_title() {
   const AppState& s = *state_;
   std::string t = "CageLab";
-  if (s.has_character() || s.has_cage()) {
+  if (!s.session.path.empty()) {
+    t += " - " + fs::path(s.session.path).filename().string();
+  } else if (s.has_character() || s.has_cage()) {
     t += " - ";
     if (s.has_character()) t += fs::path(s.document.character_path).filename().string();
     if (s.has_cage()) t += (s.has_character() ? " + " : "") + fs::path(s.document.cage_path).filename().string();
@@ -340,6 +348,11 @@ void Viewer::layout_and_panels() {
   s.ui.canvas_y = static_cast<int>(std::lround(lo.y * ps));
   s.ui.canvas_width = cw;
   s.ui.canvas_height = ch;
+  if (s.session.camera_restored) {  // an opened session brought its camera: keep it
+    s.session.camera_restored = false;
+    framed_ = true;
+    framed_character_ = s.document.character;
+  }
   // Frame the scene at start (unless a camera was given) and whenever a different character opens.
   if (s.has_character() && (!framed_ || s.document.character != framed_character_)) {
     if (framed_character_ || !framed_) frame_all(s);
@@ -396,9 +409,32 @@ Status Viewer::take_snapshot(std::string* written) {
   return st;
 }
 
+bool Viewer::close_requested() {
+  AppState& s = *state_;
+  if (!glfwWindowShouldClose(window_) && !s.ui.quit_requested) return false;
+  s.ui.quit_requested = false;
+  if (close_allowed(s)) {
+    glfwSetWindowShouldClose(window_, GLFW_TRUE);
+    return true;
+  }
+  glfwSetWindowShouldClose(window_, GLFW_FALSE);  // asked first: Save / Don't save / Cancel
+  idle_frames_ = 0;
+  return false;
+}
+
+template <typename F>
+void Viewer::guarded(const char* what, F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    report_error(*state_, std::string(what) + ": " + e.what() + " (the document is kept; save it to be safe)");
+  } catch (...) {
+    report_error(*state_, std::string(what) + ": unknown error (the document is kept; save it to be safe)");
+  }
+}
+
 bool Viewer::frame() {
   AppState& s = *state_;
-  if (glfwWindowShouldClose(window_)) return false;
   glfwMakeContextCurrent(window_);
   // Sleep between events only when nothing moves on its own (binding, drags, playback, recording).
   const bool busy = s.ui.worker.busy() || s.ui.drag.active || options_.quit_after_frames > 0 || benchmarking_ ||
@@ -417,22 +453,35 @@ bool Viewer::frame() {
     glfwWaitEventsTimeout(0.1);
     return !glfwWindowShouldClose(window_);
   }
-  if (poll_weights(s)) idle_frames_ = 0;
-  if (s.ui.worker.busy()) idle_frames_ = 0;
-  if (!dropped_.empty()) {
-    std::vector<std::string> files;
-    files.swap(dropped_);
-    for (const std::string& f : files) open_file(s, f);
-  }
-  if (!s.ui.drag.active) update_cage_check(s);
+  if (close_requested()) return false;
+  guarded("error", [&] {
+    if (poll_weights(s)) idle_frames_ = 0;
+    if (s.ui.worker.busy()) idle_frames_ = 0;
+    if (!dropped_.empty()) {
+      std::vector<std::string> files;
+      files.swap(dropped_);
+      for (const std::string& f : files) request(s, {PendingAction::Kind::OpenFile, FileAction::None, f});
+    }
+    if (!s.ui.drag.active) update_cage_check(s);
+  });
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
-  layout_and_panels();
+  bool ui_ok = false;
+  guarded("error", [&] {
+    layout_and_panels();
+    if (frame_hook) frame_hook(s);
+    ui_ok = true;
+  });
+  // A panel that threw left windows and ID scopes open: close them so the frame still ends well.
+  if (!ui_ok) ImGui::ErrorCheckEndFrameRecover(nullptr);
   ImGui::Render();
 
-  sync_canvas();
+  guarded("error while drawing", [&] { sync_canvas(); });
+  guarded("autosave", [&] {
+    if (autosave_if_due(s, now_ms() / 1000.0)) idle_frames_ = 0;
+  });
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   glViewport(0, 0, fbw, fbh);
@@ -452,9 +501,8 @@ bool Viewer::frame() {
   if (s.ui.snapshot_requested) take_snapshot();
   glfwSwapBuffers(window_);
 
-  if (s.ui.quit_requested) glfwSetWindowShouldClose(window_, GLFW_TRUE);
   update_title();
-  return !glfwWindowShouldClose(window_);
+  return !close_requested();
 }
 
 BenchReport Viewer::bench(int frames) {

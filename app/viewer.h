@@ -1,6 +1,7 @@
 #pragma once
 // The viewer window: GLFW + Dear ImGui + the canvas around an AppState. One frame at a time
 // (frame()), so the command line, the benchmark and the tests drive the same loop.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,13 +22,16 @@ struct ViewerOptions {
   std::string character_path;  ///< with cage_path: opened at start (bound in the background)
   std::string cage_path;
   std::string scene_path;  ///< a scene file (FBX, glTF) instead of the two
+  std::string session_path;  ///< a session file (.cagelab) instead of all of the above
   CoordKind coords = CoordKind::MeanValue;
   std::string weights_path;  ///< weights file instead of computing
   std::string camera_path;   ///< camera file instead of framing the scene
   std::string pose_path;     ///< posed cage file: the starting pose
   int width = 1600, height = 1000;  ///< window size (screen units)
   bool hidden = false;              ///< no visible window (tests)
-  bool use_config = true;  ///< read and write settings.json and imgui.ini in the config folder
+  /// Read and write settings.json and imgui.ini in the config folder; autosave into the state folder
+  /// (every CAGELAB_AUTOSAVE_SECONDS, default 120) and offer to recover an autosave.
+  bool use_config = true;
   /// Run this many frames after the start-up binding has finished, then close (0: until closed).
   int quit_after_frames = 0;
   std::string screenshot_path;  ///< with quit_after_frames: the whole window, UI included
@@ -74,6 +78,8 @@ class Viewer {
   void drop_files(const std::vector<std::string>& paths);
   /// Asks every frame to keep the last window image (for --screenshot and tests).
   void keep_window_images(bool on) { keep_window_image_ = on; }
+  /// Called every frame after the panels, inside the same error guard (tests and scripts).
+  std::function<void(AppState&)> frame_hook;
 
  private:
   Viewer() = default;
@@ -81,6 +87,12 @@ class Viewer {
   void layout_and_panels();
   void update_title();
   void update_scene_bounds();
+  /// A close asked by the window or File > Quit: false (and the close cancelled) while the unsaved-
+  /// changes question is pending.
+  bool close_requested();
+  /// Runs one part of a frame; an exception becomes an error message and the document is kept.
+  template <typename F>
+  void guarded(const char* what, F&& f);
 
   ViewerOptions options_;
   GLFWwindow* window_ = nullptr;

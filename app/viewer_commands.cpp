@@ -13,6 +13,7 @@ namespace {
 
 struct ViewerCli {
   SceneInput scene;
+  std::string session;  ///< a .cagelab file instead of the scene options
   std::string coords = "mvc";
   std::string weights;
   std::string camera;
@@ -41,7 +42,13 @@ void add_window_options(CLI::App* app, ViewerCli& o) {
 
 int start_viewer(const ViewerCli& o, bool default_scene) {
   ViewerOptions v;
-  if (default_scene) {
+  if (!o.session.empty()) {
+    if (!o.scene.mesh.empty() || !o.scene.cage.empty() || !o.scene.fbx.empty()) {
+      std::cerr << "cagelab view: give a session file or --mesh and --cage (or --fbx), not both\n";
+      return 2;
+    }
+    v.session_path = o.session;
+  } else if (default_scene) {
     v.character_path = CAGELAB_ASSETS_DIR "/character.obj";
     v.cage_path = CAGELAB_ASSETS_DIR "/cage.obj";
   } else if (!o.scene.fbx.empty()) {
@@ -82,12 +89,14 @@ int start_viewer(const ViewerCli& o, bool default_scene) {
 void add_viewer_commands(CLI::App& cli, CommandRunner& run) {
   auto bare = std::make_shared<ViewerCli>();
   add_window_options(&cli, *bare);
+  cli.add_option("session", bare->session, "A session file (.cagelab) to open instead of the bundled scene");
   cli.callback([&run, &cli, bare] {
     if (cli.get_subcommands().empty()) run = [bare] { return start_viewer(*bare, true); };
   });
 
   auto view = std::make_shared<ViewerCli>();
-  CLI::App* v = cli.add_subcommand("view", "Open the viewer on a character and its cage");
+  CLI::App* v = cli.add_subcommand("view", "Open the viewer on a session, or on a character and its cage");
+  v->add_option("session", view->session, "A session file (.cagelab) saved by the viewer");
   add_scene_options(v, view->scene);
   v->add_option("--coords", view->coords, "Coordinates to bind with: mvc (default), green or none");
   v->add_option("--weights", view->weights, "Weights file to use instead of computing them");

@@ -100,6 +100,7 @@ void draw_playback(AppState& s) {
   ImGui::SameLine();
   if (ImGui::RadioButton("Smooth", &interp, 1) || changed) {
     a.track.set_interpolation(interp ? Interpolation::Smooth : Interpolation::Linear);
+    mark_animation_changed(s);
     seek_animation(s, a.time);
   }
   ImGui::EndDisabled();
@@ -212,6 +213,7 @@ void draw_animator_panel(AppState& s) {
   ImGui::BeginDisabled(a.track.empty());
   if (ImGui::Button("Clear all")) {
     a.track.clear();
+    mark_animation_changed(s);
     a.selected = -1;
     a.time = 0;
     a.playing = false;

@@ -1,10 +1,12 @@
-// Modal dialogs: messages (errors and warnings), the file browser and its actions, and the question
-// a dropped mesh may raise (character or cage?).
+// Modal dialogs: messages (errors and warnings), the file browser and its actions, the question a
+// dropped mesh may raise (character or cage?), "Unsaved changes" (Save / Don't save / Cancel) and the
+// offer to recover an autosave.
 #include <filesystem>
 
 #include "app/commands.h"
 #include "app/panels/panels.h"
 #include "app/scene_input.h"
+#include "app/session.h"
 
 namespace cagelab::app {
 
@@ -26,6 +28,57 @@ std::string start_folder(const AppState& s, const std::string& near) {
 std::string stem_with(const std::string& path, const std::string& suffix) {
   if (path.empty()) return "untitled" + suffix;
   return std::filesystem::path(path).stem().string() + suffix;
+}
+
+const char* pending_verb(const PendingAction& a) {
+  switch (a.kind) {
+    case PendingAction::Kind::Quit: return "closing";
+    case PendingAction::Kind::New: return "starting a new session";
+    default: return "opening another file";
+  }
+}
+
+/// "Unsaved changes" and "Recover unsaved work?": opened only while no other modal is up, so they do
+/// not take turns with the message modal.
+void draw_session_modals(AppState& s) {
+  const bool other_modal = !s.ui.messages.empty() || s.ui.browser.is_open() || !s.ui.pending_drop.empty();
+  const bool asking = s.session.pending.kind != PendingAction::Kind::None && !s.session.continue_after_save;
+  if (asking && !other_modal && !ImGui::IsPopupOpen("Unsaved changes")) ImGui::OpenPopup("Unsaved changes");
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    const std::string name =
+        s.session.path.empty() ? std::string("this untitled session") : std::filesystem::path(s.session.path).filename().string();
+    ImGui::Text("Save the changes to %s before %s?", name.c_str(), pending_verb(s.session.pending));
+    ImGui::TextDisabled("Your changes are lost if you don't save them.");
+    const ImVec2 button(ImGui::GetFontSize() * 8.0f, 0);
+    int answer = 0;
+    if (ImGui::Button("Save", button) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter))) answer = 1;
+    ImGui::SameLine();
+    if (ImGui::Button("Don't save", button)) answer = 2;
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel", button) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) answer = 3;
+    if (answer != 0 || !asking) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+    if (answer == 1) answer_save(s);
+    if (answer == 2) answer_dont_save(s);
+    if (answer == 3) answer_cancel(s);
+  }
+
+  const bool offer = !s.session.recovery_path.empty();
+  if (offer && !other_modal && !asking && !ImGui::IsPopupOpen("Recover unsaved work?"))
+    ImGui::OpenPopup("Recover unsaved work?");
+  if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted("CageLab did not close cleanly last time. An autosave of the unsaved work was kept.");
+    ImGui::TextDisabled("%s", s.session.recovery_path.c_str());
+    const ImVec2 button(ImGui::GetFontSize() * 8.0f, 0);
+    int answer = 0;
+    if (ImGui::Button("Recover", button)) answer = 1;
+    ImGui::SameLine();
+    if (ImGui::Button("Discard", button)) answer = 2;
+    if (answer != 0 || !offer) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+    if (answer == 1) recover_autosave(s);
+    if (answer == 2) discard_autosave(s);
+  }
 }
 
 }  // namespace
@@ -54,6 +107,15 @@ void open_file_dialog(AppState& s, FileAction action) {
     case FileAction::OpenScene: b.open("Open a scene", K::OpenFile, b.folder(), scene_filters()); break;
     case FileAction::LoadPose: b.open("Load a posed cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters()); break;
     case FileAction::SnapshotFolder: b.open("Snapshot folder", K::ChooseFolder, s.ui.snapshot.folder, {}); break;
+    case FileAction::OpenSession:
+      b.open("Open a session", K::OpenFile, start_folder(s, s.session.path), session_filters());
+      break;
+    case FileAction::SaveSession:
+      b.open("Save the session", K::SaveFile, start_folder(s, s.session.path.empty() ? d.character_path : s.session.path),
+             session_filters(),
+             s.session.path.empty() ? stem_with(d.character_path, ".cagelab")
+                                    : std::filesystem::path(s.session.path).filename().string());
+      break;
     case FileAction::None: return;
   }
   s.ui.browser_action = action;
@@ -71,6 +133,11 @@ void run_file_action(AppState& s, FileAction action, const std::string& path) {
     case FileAction::SaveCamera: save_camera(s, path); break;
     case FileAction::LoadPose: load_pose(s, path); break;
     case FileAction::SnapshotFolder: s.ui.snapshot.folder = path; break;
+    case FileAction::OpenSession: open_session(s, path); break;
+    case FileAction::SaveSession:
+      // Saved for the "Unsaved changes" question: what was asked about goes ahead.
+      if (save_session(s, path) && s.session.continue_after_save) answer_dont_save(s);
+      break;
     case FileAction::OpenScene: {
       SceneInput in;
       in.fbx = path;
@@ -98,6 +165,10 @@ void draw_dialogs(AppState& s) {
     s.ui.browser_action = FileAction::None;
     run_file_action(s, a, s.ui.browser.chosen());
   }
+  // "Save as" for the "Unsaved changes" question was closed without saving: nothing goes ahead.
+  if (s.session.continue_after_save && !s.ui.browser.is_open()) answer_cancel(s);
+
+  draw_session_modals(s);
 
   // A dropped mesh that could be either.
   if (!s.ui.pending_drop.empty() && !ImGui::IsPopupOpen("Open as?")) ImGui::OpenPopup("Open as?");

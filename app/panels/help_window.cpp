@@ -21,7 +21,9 @@ const Shortcut* shortcuts(int* count) {
       {"W", "Wireframe on / off"},
       {"V", "Cage weights view on / off"},
       {"P", "Snapshot of the canvas (PNG)"},
-      {"Ctrl+O / Ctrl+S", "Open a character / save the character"},
+      {"Ctrl+O", "Open a character"},
+      {"Ctrl+S / Ctrl+Shift+S", "Save the session / save it as"},
+      {"Ctrl+N", "New session"},
       {"Ctrl+Q", "Quit"},
       {"F1", "This table"},
   };

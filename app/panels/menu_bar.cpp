@@ -3,20 +3,29 @@
 
 #include "app/commands.h"
 #include "app/panels/panels.h"
+#include "app/session.h"
 
 namespace cagelab::app {
 
 void draw_menu_bar(AppState& s) {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
-    if (ImGui::MenuItem("Open character...", "Ctrl+O")) open_file_dialog(s, FileAction::OpenCharacter);
-    if (ImGui::MenuItem("Open cage...")) open_file_dialog(s, FileAction::OpenCage);
-    if (ImGui::MenuItem("Open scene (FBX, glTF)...")) open_file_dialog(s, FileAction::OpenScene);
+    using K = PendingAction::Kind;
+    const bool has_both = s.has_character() && s.has_cage();
+    if (ImGui::MenuItem("New session", "Ctrl+N")) request(s, {K::New});
+    if (ImGui::MenuItem("Open session...")) request(s, {K::OpenDialog, FileAction::OpenSession});
+    if (ImGui::MenuItem("Save session", "Ctrl+S", false, has_both)) save_session_or_ask(s);
+    if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S", false, has_both)) open_file_dialog(s, FileAction::SaveSession);
+    ImGui::Separator();
+    // What replaces the character or the cage asks about unsaved changes first.
+    if (ImGui::MenuItem("Open character...", "Ctrl+O")) request(s, {K::OpenDialog, FileAction::OpenCharacter});
+    if (ImGui::MenuItem("Open cage...")) request(s, {K::OpenDialog, FileAction::OpenCage});
+    if (ImGui::MenuItem("Open scene (FBX, glTF)...")) request(s, {K::OpenDialog, FileAction::OpenScene});
     if (ImGui::MenuItem("Load weights...", nullptr, false, s.has_character() && s.has_cage()))
       open_file_dialog(s, FileAction::LoadWeights);
     if (ImGui::MenuItem("Load pose...", nullptr, false, s.has_cage())) open_file_dialog(s, FileAction::LoadPose);
     ImGui::Separator();
-    if (ImGui::MenuItem("Save character...", "Ctrl+S", false, s.has_character()))
+    if (ImGui::MenuItem("Save character...", nullptr, false, s.has_character()))
       open_file_dialog(s, FileAction::SaveCharacter);
     if (ImGui::MenuItem("Save cage...", nullptr, false, s.has_cage())) open_file_dialog(s, FileAction::SaveCage);
     if (ImGui::MenuItem("Save weights...", nullptr, false, s.scene.binding != nullptr))
@@ -32,7 +41,7 @@ void draw_menu_bar(AppState& s) {
       ImGui::Separator();
       if (ImGui::MenuItem("Clear list")) s.ui.recent_files.clear();
       ImGui::EndMenu();
-      if (!chosen.empty()) open_file(s, chosen);
+      if (!chosen.empty()) request(s, {K::OpenFile, FileAction::None, chosen});
     }
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) s.ui.quit_requested = true;

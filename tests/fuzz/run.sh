@@ -4,7 +4,8 @@
 #
 #   tests/fuzz/run.sh [SECONDS] [TARGET...]
 #
-# TARGET is one of obj off ply weights animation (default: all). Exits 0 when every target ran its
+# TARGET is one of obj off ply weights animation session (default: all). The session target includes
+# app/session_file.cpp, which needs nlohmann-json and the core only. Exits 0 when every target ran its
 # time without a crash, 1 when one crashed (the reproducer path is printed), 2 on a build error.
 # Environment: CXX (default clang++-14 or clang++), FUZZ_JOBS (parallel builds and runs, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
@@ -15,12 +16,12 @@ repo="$(cd "$here/../.." && pwd)"
 seconds="${1:-10}"
 shift $(( $# > 0 ? 1 : 0 ))
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(obj off ply weights animation)
+[ ${#targets[@]} -eq 0 ] && targets=(obj off ply weights animation session)
 jobs="${FUZZ_JOBS:-2}"
 build="${FUZZ_BUILD_DIR:-$repo/build-fuzz}"
 
 case "$seconds" in
-  '' | *[!0-9]*) echo "usage: $0 [SECONDS] [obj|off|ply|weights|animation ...]" >&2; exit 2 ;;
+  '' | *[!0-9]*) echo "usage: $0 [SECONDS] [obj|off|ply|weights|animation|session ...]" >&2; exit 2 ;;
 esac
 for t in "${targets[@]}"; do
   [ -f "$here/fuzz_read_$t.cpp" ] || { echo "fuzz: unknown target '$t'" >&2; exit 2; }
@@ -49,11 +50,12 @@ build_one() {
       return 0
     fi
   fi
-  local libs=()
+  local libs=() extra=()
   [ "$t" = obj ] && libs=(-ltinyobjloader_double)
+  [ "$t" = session ] && extra=(-I "$repo" -DCAGELAB_TEST_DATA="\"$repo/tests/data\"")
   if ! "$CXX" -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
       -Wall -Wextra -I "$repo/core/include" -I /usr/include/eigen3 -DTINYOBJLOADER_USE_DOUBLE \
-      -MMD -MF "$bin.d" "$src" -o "$bin.tmp" "${libs[@]}" > "$build/logs/build_$t.log" 2>&1; then
+      -MMD -MF "$bin.d" "$src" "${extra[@]}" -o "$bin.tmp" "${libs[@]}" > "$build/logs/build_$t.log" 2>&1; then
     echo "fuzz: building fuzz_read_$t failed:" >&2
     cat "$build/logs/build_$t.log" >&2
     rm -f "$bin.tmp"
@@ -83,6 +85,7 @@ seed off "$data"/*.off "$data"/bad/*.off
 seed ply "$data"/*.ply "$data"/bad/*.ply
 seed weights "$data"/bad/weights_*.txt "$data"/bad/fuzz_weights_*
 seed animation "$data"/bad/anim_*.txt "$data"/bad/fuzz_animation_* "$data"/anim/*.txt
+seed session "$data"/*.cagelab "$data"/bad/session_*.cagelab "$data"/bad/fuzz_session_*
 # Valid inputs the test data has no file for: weights for 4 vertices in a tetrahedron cage (mean value,
 # Green with 4 face columns, sparse) and an animation of that cage.
 printf '1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n' > "$work/corpus/weights/seed_dense.txt"
