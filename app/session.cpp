@@ -142,15 +142,17 @@ Status apply_session(AppState& s, const SessionData& d, const std::string& name)
   a.path.clear();
   a.time = std::min(d.animation_time, a.track.duration());
 
-  render::Camera& c = s.view.camera;
-  c.target = {d.camera.target[0], d.camera.target[1], d.camera.target[2]};
-  c.distance = d.camera.distance;
-  const auto& q = d.camera.rotation;
-  glm::dquat r(q[0], q[1], q[2], q[3]);
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  c.rotation = std::abs(n - 1.0) > 1e-12 ? glm::normalize(r) : r;  // a saved unit quaternion stays bit-exact
-  c.fov_y_degrees = d.camera.fov_y_degrees;
-  s.session.camera_restored = true;
+  if (d.has_camera) {
+    render::Camera& c = s.view.camera;
+    c.target = {d.camera.target[0], d.camera.target[1], d.camera.target[2]};
+    c.distance = d.camera.distance;
+    const auto& q = d.camera.rotation;
+    const glm::dquat r(q[0], q[1], q[2], q[3]);
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    c.rotation = std::abs(n - 1.0) > 1e-12 ? glm::normalize(r) : r;  // a saved unit quaternion stays bit-exact
+    c.fov_y_degrees = d.camera.fov_y_degrees;
+    s.session.camera_restored = true;
+  }
 
   // The view, except what is derived every frame.
   render::RenderOptions o = d.view.render;
@@ -168,19 +170,34 @@ Status apply_session(AppState& s, const SessionData& d, const std::string& name)
   return Status::success();
 }
 
-bool open_session(AppState& s, const std::string& path) {
-  SessionData d;
+namespace {
+
+/// Reads a session file and applies it (see apply_session); `d` receives what was read.
+Status read_and_apply(AppState& s, const std::string& path, SessionData& d) {
   Status st = read_session_file(path, d);
   if (st) st = apply_session(s, d, path);
+  return st;
+}
+
+/// The document is now what `path` holds: clean, titled by it, listed in the recent files.
+void now_in_file(AppState& s, const std::string& path) {
+  s.session.path = path;
+  s.dirty = false;
+  s.session.dirty_since = -1.0;
+  add_recent_file(s, path);
+}
+
+}  // namespace
+
+bool open_session(AppState& s, const std::string& path) {
+  SessionData d;
+  const Status st = read_and_apply(s, path, d);
   if (!st) {
     report_error(s, st.message);
     return false;
   }
-  s.session.path = path;
-  s.dirty = false;
-  s.session.dirty_since = -1.0;
+  now_in_file(s, path);
   s.session.quit_confirmed = false;
-  add_recent_file(s, path);
   report(s, MessageLevel::Info, "opened the session " + file_name(path));
   return true;
 }
@@ -193,11 +210,8 @@ bool save_session(AppState& s, const std::string& path) {
     report_error(s, st.message);
     return false;
   }
-  s.session.path = path;
-  s.dirty = false;
-  s.session.dirty_since = -1.0;
+  now_in_file(s, path);
   remove_autosave(s);
-  add_recent_file(s, path);
   report(s, MessageLevel::Info, "saved the session to " + path);
   return true;
 }
@@ -372,8 +386,7 @@ bool recover_autosave(AppState& s) {
   const std::string path = s.session.recovery_path;
   s.session.recovery_path.clear();
   SessionData d;
-  Status st = read_session_file(path, d);
-  if (st) st = apply_session(s, d, path);
+  const Status st = read_and_apply(s, path, d);
   if (!st) {
     report_error(s, "cannot recover the autosave: " + st.message);
     return false;

@@ -41,6 +41,30 @@ json matrix_rows(const Eigen::MatrixXd& M) {
   return rows;
 }
 
+// The view options a session keeps, by key: the reader and the writer share these tables.
+using render::RenderOptions;
+struct FlagOption {
+  const char* key;
+  bool RenderOptions::*member;
+};
+constexpr FlagOption kFlagOptions[] = {
+    {"draw_character", &RenderOptions::draw_character}, {"wireframe", &RenderOptions::wireframe},
+    {"show_weights", &RenderOptions::show_weights},     {"show_negative", &RenderOptions::show_negative},
+    {"draw_cage", &RenderOptions::draw_cage},           {"draw_handles", &RenderOptions::draw_handles},
+};
+struct ColourOption {
+  const char* key;
+  std::array<float, 3> RenderOptions::*member;
+};
+constexpr ColourOption kColourOptions[] = {
+    {"character_colour", &RenderOptions::character_colour},
+    {"wireframe_colour", &RenderOptions::wireframe_colour},
+    {"negative_colour", &RenderOptions::negative_colour},
+    {"handle_colour", &RenderOptions::handle_colour},
+    {"selected_handle_colour", &RenderOptions::selected_handle_colour},
+    {"background", &RenderOptions::background},
+};
+
 const char* shading_name(render::Shading s) {
   switch (s) {
     case render::Shading::None: return "none";
@@ -195,20 +219,10 @@ void read_view(const json& v, SessionView& out) {
   auto rgb = [&](const char* key, std::array<float, 3>& x) {
     if (const json* j = optional_member(v, w, key)) x = colour<3>(*j, key_path(w, key));
   };
-  flag("draw_character", r.draw_character);
+  for (const FlagOption& f : kFlagOptions) flag(f.key, r.*f.member);
+  for (const ColourOption& c : kColourOptions) rgb(c.key, r.*c.member);
   if (const json* j = optional_member(v, w, "shading")) r.shading = shading(*j, key_path(w, "shading"));
-  rgb("character_colour", r.character_colour);
-  flag("wireframe", r.wireframe);
-  rgb("wireframe_colour", r.wireframe_colour);
-  flag("show_weights", r.show_weights);
-  flag("show_negative", r.show_negative);
-  rgb("negative_colour", r.negative_colour);
-  flag("draw_cage", r.draw_cage);
   if (const json* j = optional_member(v, w, "cage_colour")) r.cage_colour = colour<4>(*j, key_path(w, "cage_colour"));
-  flag("draw_handles", r.draw_handles);
-  rgb("handle_colour", r.handle_colour);
-  rgb("selected_handle_colour", r.selected_handle_colour);
-  rgb("background", r.background);
   if (const json* j = optional_member(v, w, "handle_size_percent"))
     out.handle_size_percent = number_in(*j, key_path(w, "handle_size_percent"), 0.05, 10.0);
   flag("normalise_weights", out.normalise_weights);
@@ -278,16 +292,33 @@ SessionData read_session(const json& j, const std::string& folder, bool check_fi
       d.keyframes = track.keyframes();
     }
   }
-  if (const json* c = optional_member(j, "", "camera")) d.camera = read_camera(*c);
+  const json* camera = optional_member(j, "", "camera");
+  d.has_camera = camera != nullptr;
+  if (camera) d.camera = read_camera(*camera);
   if (const json* v = optional_member(j, "", "view")) read_view(*v, d.view);
   if (const json* a = optional_member(j, "", "autosave_of")) d.autosave_of = text(*a, "\"autosave_of\"");
   return d;
 }
 
-/// nlohmann's "[json.exception.parse_error.101] parse error at line 2, column 4: ..." without the tag.
+/// nlohmann's "[json.exception.parse_error.101] parse error at line 2, column 4: ..." without the tag,
+/// and with the bytes it quotes from the file shown as \xNN unless they are printable ASCII.
 std::string without_exception_tag(const std::string& what) {
   const size_t close = what.rfind("] ", what.find(' '));
-  return what.rfind("[json.exception.", 0) == 0 && close != std::string::npos ? what.substr(close + 2) : what;
+  const std::string m =
+      what.rfind("[json.exception.", 0) == 0 && close != std::string::npos ? what.substr(close + 2) : what;
+  std::string out;
+  for (const char ch : m) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) {
+      out += ch;
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -318,23 +349,14 @@ std::string session_to_json(const SessionData& d, const std::string& session_fol
                  {"rotation", c.rotation},
                  {"fov_y_degrees", c.fov_y_degrees}};
   const render::RenderOptions& r = d.view.render;
-  j["view"] = {{"draw_character", r.draw_character},
-               {"shading", shading_name(r.shading)},
-               {"character_colour", r.character_colour},
-               {"wireframe", r.wireframe},
-               {"wireframe_colour", r.wireframe_colour},
-               {"show_weights", r.show_weights},
-               {"show_negative", r.show_negative},
-               {"negative_colour", r.negative_colour},
-               {"draw_cage", r.draw_cage},
+  json view = {{"shading", shading_name(r.shading)},
                {"cage_colour", r.cage_colour},
-               {"draw_handles", r.draw_handles},
-               {"handle_colour", r.handle_colour},
-               {"selected_handle_colour", r.selected_handle_colour},
-               {"background", r.background},
                {"handle_size_percent", d.view.handle_size_percent},
                {"normalise_weights", d.view.normalise_weights},
                {"weight_probe", d.view.weight_probe}};
+  for (const FlagOption& f : kFlagOptions) view[f.key] = r.*f.member;
+  for (const ColourOption& c : kColourOptions) view[c.key] = r.*c.member;
+  j["view"] = view;
   if (!d.autosave_of.empty()) j["autosave_of"] = d.autosave_of;
   // nlohmann writes the shortest text that reads back as the same double.
   return j.dump(1) + "\n";

@@ -58,6 +58,7 @@ struct SessionData {
   std::vector<Keyframe> keyframes;  ///< sorted by time, each pose #C×3
   double animation_time = 0.0;
   SessionCamera camera;
+  bool has_camera = true;  ///< false for a session file without "camera" (the viewer frames the scene)
   SessionView view;
   std::string autosave_of;  ///< in an autosave: the session file it stands in for ("" when untitled)
 };

@@ -177,10 +177,11 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
     loaded = load_scene(s, options.character_path, options.cage_path);
   }
   s.ui.auto_bind = auto_bind;
-  if (loaded && options.session_path.empty()) {
-    if (!options.weights_path.empty()) load_weights(s, options.weights_path);
+  const bool from_session = !options.session_path.empty();
+  if (loaded) {
+    if (!from_session && !options.weights_path.empty()) load_weights(s, options.weights_path);
     if (!s.scene.binding && s.document.coords != CoordKind::None) start_compute_weights(s, {s.document.coords});
-    if (!options.pose_path.empty()) load_pose(s, options.pose_path);
+    if (!from_session && !options.pose_path.empty()) load_pose(s, options.pose_path);
   }
   if (!options.camera_path.empty() && load_camera(s, options.camera_path)) v->framed_ = true;
   s.dirty = false;

@@ -12,7 +12,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -337,6 +336,7 @@ TEST_CASE("session: autosave into XDG_STATE_HOME, recovery after an unclean exit
   {
     AppState s;
     open_default_scene(s);
+    s.dirty = false;
     start_autosave(s, folder, 2.0);
     CHECK(s.session.recovery_path.empty());
     CHECK_FALSE(autosave_if_due(s, 10.0));  // nothing unsaved
@@ -346,10 +346,10 @@ TEST_CASE("session: autosave into XDG_STATE_HOME, recovery after an unclean exit
     CHECK_FALSE(fs::exists(autosave_path(folder)));
     CHECK(autosave_if_due(s, 102.5));
     REQUIRE(fs::exists(autosave_path(folder)));
-    CHECK_FALSE(autosave_if_due(s, 105.0));  // nothing changed since
     REQUIRE(apply(s, TranslateSelection{Eigen::RowVector3d(0, 0.25, 0)}));
-    CHECK_FALSE(autosave_if_due(s, 106.0));
-    CHECK(autosave_if_due(s, 107.6));
+    CHECK_FALSE(autosave_if_due(s, 103.5));  // the interval runs from the last autosave
+    CHECK(autosave_if_due(s, 104.6));
+    CHECK_FALSE(autosave_if_due(s, 110.0));  // nothing changed since
     pose = s.document.cage_pose;
     SessionData d;
     REQUIRE(read_session_file(autosave_path(folder), d).ok);
@@ -392,7 +392,6 @@ TEST_CASE("session: autosave into XDG_STATE_HOME, recovery after an unclean exit
     make_work(s);
     REQUIRE(write_autosave(s).ok);
     AppState t;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     fs::last_write_time(autosave_path(folder), fs::file_time_type::clock::now() + std::chrono::seconds(5));
     start_autosave(t, folder, 2.0);
     REQUIRE_FALSE(t.session.recovery_path.empty());
