@@ -455,7 +455,7 @@ bool Viewer::frame() {
     return !glfwWindowShouldClose(window_);
   }
   if (close_requested()) return false;
-  guarded("error", [&] {
+  guarded("internal error", [&] {
     if (poll_weights(s)) idle_frames_ = 0;
     if (s.ui.worker.busy()) idle_frames_ = 0;
     if (!dropped_.empty()) {
@@ -470,7 +470,7 @@ bool Viewer::frame() {
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
   bool ui_ok = false;
-  guarded("error", [&] {
+  guarded("internal error", [&] {
     layout_and_panels();
     if (frame_hook) frame_hook(s);
     ui_ok = true;
@@ -479,7 +479,7 @@ bool Viewer::frame() {
   if (!ui_ok) ImGui::ErrorCheckEndFrameRecover(nullptr);
   ImGui::Render();
 
-  guarded("error while drawing", [&] { sync_canvas(); });
+  guarded("internal error while drawing", [&] { sync_canvas(); });
   guarded("autosave", [&] {
     if (autosave_if_due(s, now_ms() / 1000.0)) idle_frames_ = 0;
   });

@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "app/panels/panels.h"
+#include "app/session.h"
 
 namespace cagelab::app {
 
@@ -31,7 +32,7 @@ void draw_cage_panel(AppState& s) {
   } else {
     ImGui::TextDisabled("No cage: load a closed triangle mesh");
   }
-  if (ImGui::Button("Load...")) open_file_dialog(s, FileAction::OpenCage);
+  if (ImGui::Button("Load...")) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCage});
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.has_cage());
   if (ImGui::Button("Save...")) open_file_dialog(s, FileAction::SaveCage);

@@ -3,6 +3,7 @@
 
 #include "app/commands.h"
 #include "app/panels/panels.h"
+#include "app/session.h"
 #include "render/colormap.h"
 
 namespace cagelab::app {
@@ -58,7 +59,7 @@ void draw_character_panel(AppState& s) {
   } else {
     ImGui::TextDisabled("No character: load one (OBJ, OFF, PLY)");
   }
-  if (ImGui::Button("Load...")) open_file_dialog(s, FileAction::OpenCharacter);
+  if (ImGui::Button("Load...")) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCharacter});
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.has_character());
   if (ImGui::Button("Save...")) open_file_dialog(s, FileAction::SaveCharacter);

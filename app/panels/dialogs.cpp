@@ -211,6 +211,8 @@ void draw_dialogs(AppState& s) {
     if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter))) {
       if (!s.ui.messages.empty()) s.ui.messages.pop_front();
       ImGui::CloseCurrentPopup();
+    } else if (s.ui.messages.empty()) {  // cleared elsewhere (a script, a test)
+      ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
   }

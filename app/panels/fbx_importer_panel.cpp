@@ -1,6 +1,7 @@
 // FBX importer panel: opens a scene file holding a character and a cage.
 #include "app/commands.h"
 #include "app/panels/panels.h"
+#include "app/session.h"
 
 namespace cagelab::app {
 
@@ -8,7 +9,7 @@ void draw_fbx_importer_panel(AppState& s) {
   if (!ImGui::CollapsingHeader("FBX importer")) return;
   ImGui::PushID("fbx");
   ImGui::TextWrapped("A scene with meshes named Character and Cage (FBX, glTF, Collada).");
-  if (ImGui::Button("Open scene...")) open_file_dialog(s, FileAction::OpenScene);
+  if (ImGui::Button("Open scene...")) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenScene});
   ImGui::PopID();
 }
 

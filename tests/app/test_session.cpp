@@ -267,7 +267,7 @@ TEST_CASE("session: every session file of tests/data/bad fails cleanly and chang
   st = read_session_file((dir / "session_nan_as_string.cagelab").string(), d);
   CHECK_THAT(st.message, Catch::Contains("\"pose\"[1][0]: expected a number"));
   st = read_session_file((dir / "session_huge_number.cagelab").string(), d);
-  CHECK_THAT(st.message, Catch::Contains("\"camera\".\"distance\""));
+  CHECK_THAT(st.message, Catch::Contains("number overflow parsing '1e999'"));
   st = read_session_file((dir / "session_pose_fewer_rows.cagelab").string(), d);
   CHECK_THAT(st.message, Catch::Contains("has 3 vertices, the cage has 4"));
   st = read_session_file((dir / "session_character_is_folder.cagelab").string(), d);
@@ -368,6 +368,7 @@ TEST_CASE("session: autosave into XDG_STATE_HOME, recovery after an unclean exit
     CHECK(s.dirty);
     CHECK(s.document.cage_pose == pose);
     CHECK(s.animation.track.size() == 2);
+    select_handles(s, {1}, SelectOp::Replace);  // the selection is not part of a session
     // An explicit save removes the autosave.
     const std::string saved = home.folder + "/saved.cagelab";
     REQUIRE(save_session(s, saved));
@@ -517,7 +518,41 @@ TEST_CASE("session: the viewer opens a session with its camera and keeps the doc
   s.ui.messages.clear();
   CHECK(v->frame());
 
+  // Save as through the file dialog's action, then the command line opens the saved session: the same
+  // picture in the canvas.
+  const std::string saved = dir + "/from_gui.cagelab";
+  v->keep_window_images(true);
+  CHECK(v->frame());
+  run_file_action(s, FileAction::SaveSession, saved);
+  CHECK(s.session.path == saved);
+  CHECK_FALSE(s.dirty);
+  CHECK(v->frame());
+  const render::Image here = v->window_image();
+  v->keep_window_images(false);
+  const std::string png = dir + "/reopened.png";
+  const std::string cmd = std::string(CAGELAB_EXE) + " view '" + saved + "' --quit-after-frames 3 --hidden --no-config " +
+                          "--window-size 1280x800 --screenshot '" + png + "' > '" + dir + "/out.txt' 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  render::Image reopened;
+  REQUIRE(render::read_png(png, reopened).ok);
+  REQUIRE(reopened.width == here.width);
+  REQUIRE(reopened.height == here.height);
+  if (const char* keep = std::getenv("CAGELAB_TEST_OUTPUT")) fs::copy_file(png, std::string(keep) + "/reopened.png",
+                                                                           fs::copy_options::overwrite_existing);
+  long same = 0, probes = 0;
+  const int cx = s.ui.canvas_x + s.ui.canvas_width / 2, cy = s.ui.canvas_y + s.ui.canvas_height / 2;
+  for (int dy = -100; dy <= 100; dy += 10)
+    for (int dx = -100; dx <= 100; dx += 10) {
+      // Window images are read bottom-up or top-down alike in both: compare the same pixel.
+      const std::uint8_t* p = here.pixel(cx + dx, cy + dy);
+      const std::uint8_t* q = reopened.pixel(cx + dx, cy + dy);
+      ++probes;
+      if (std::abs(p[0] - q[0]) <= 6 && std::abs(p[1] - q[1]) <= 6 && std::abs(p[2] - q[2]) <= 6) ++same;
+    }
+  CHECK(same >= probes * 9 / 10);
+
   // Closing with unsaved changes asks, and the window stays open until answered.
+  select_handles(s, {2}, SelectOp::Replace);
   REQUIRE(apply(s, TranslateSelection{Eigen::RowVector3d(0, 0.1, 0)}));
   glfwSetWindowShouldClose(v->window(), GLFW_TRUE);
   CHECK(v->frame());

@@ -6,8 +6,8 @@
 # Args: $1 cagelab, $2 tests/data, $3 shared data, $4 assets. Exit 77 = skipped (no display).
 set -u
 exe=$1
-data=$2
-assets=$4
+data=$(cd "$2" && pwd)
+assets=$(cd "$4" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
