@@ -27,25 +27,13 @@
 using namespace cagelab;
 using namespace cagelab::app;
 using cagelab_test::asset;
+using cagelab_test::listing;
+using cagelab_test::slurp;
 using cagelab_test::open_default_scene;
 using cagelab_test::temp_folder;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> listing(const std::string& folder) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 /// The default scene, posed, with two keyframes, a moved camera and changed view options.
 void make_work(AppState& s) {
@@ -66,6 +54,14 @@ void make_work(AppState& s) {
   s.view.handle_size_percent = 1.25;
   s.view.normalise_weights = true;
   REQUIRE(s.dirty);
+}
+
+/// make_work() saved as `work.cagelab` in a fresh temporary folder; returns the folder.
+std::string saved_work(const std::string& name, AppState& s) {
+  const std::string dir = temp_folder(name);
+  make_work(s);
+  REQUIRE(save_session(s, dir + "/work.cagelab"));
+  return dir;
 }
 
 /// What a failed open must leave as it was.
@@ -142,11 +138,9 @@ struct StateHome {
 }  // namespace
 
 TEST_CASE("session: save then open gives back the pose bit for bit, keyframes, camera, coords, view", "[app][io]") {
-  const std::string dir = temp_folder("session_round_trip");
-  const std::string path = dir + "/work.cagelab";
   AppState a;
-  make_work(a);
-  REQUIRE(save_session(a, path));
+  const std::string dir = saved_work("session_round_trip", a);
+  const std::string path = dir + "/work.cagelab";
   CHECK_FALSE(a.dirty);
   CHECK(a.session.path == path);
   CHECK(listing(dir) == std::vector<std::string>{"work.cagelab"});
@@ -281,11 +275,9 @@ TEST_CASE("session: every session file of tests/data/bad fails cleanly and chang
 }
 
 TEST_CASE("session: a failed save leaves the old file byte-identical and no temporary", "[app][io]") {
-  const std::string dir = temp_folder("session_failed_save");
-  const std::string path = dir + "/work.cagelab";
   AppState s;
-  make_work(s);
-  REQUIRE(save_session(s, path));
+  const std::string dir = saved_work("session_failed_save", s);
+  const std::string path = dir + "/work.cagelab";
   const std::string old = slurp(path);
   REQUIRE(apply(s, TranslateSelection{Eigen::RowVector3d(0.5, 0, 0)}));
 
@@ -464,10 +456,8 @@ TEST_CASE("session: Save / Don't save / Cancel before New, Open and Quit", "[app
 
 TEST_CASE("session: the viewer opens a session with its camera and keeps the document on a thrown error",
           "[app]") {
-  const std::string dir = temp_folder("session_viewer");
   AppState a;
-  make_work(a);
-  REQUIRE(save_session(a, dir + "/work.cagelab"));
+  const std::string dir = saved_work("session_viewer", a);
   ViewerOptions o;
   o.session_path = dir + "/work.cagelab";
   o.hidden = true;

@@ -6,7 +6,7 @@ exe=$1
 here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-export XDG_CONFIG_HOME=$tmp/config
+export XDG_CONFIG_HOME=$tmp/config XDG_STATE_HOME=$tmp/state
 "$exe" --quit-after-frames 4 --screenshot "$tmp/window.png" --window-size 1280x800 >"$tmp/out" 2>&1
 rc=$?
 if [ $rc -eq 3 ]; then echo "skipped: no display ($(cat "$tmp/out"))"; exit 77; fi
