@@ -229,7 +229,7 @@ void save_session_or_ask(AppState& s) {
 // ---- Unsaved changes ----
 
 void request(AppState& s, const PendingAction& a) {
-  if (!s.dirty) {
+  if (!s.dirty || !s.has_character() || !s.has_cage()) {  // nothing a session could keep is at stake
     run_pending_action(s, a);
     return;
   }
@@ -252,10 +252,6 @@ void run_pending_action(AppState& s, const PendingAction& a) {
 }
 
 void answer_save(AppState& s) {
-  if (!s.has_character() || !s.has_cage()) {  // nothing a session could hold: nothing to lose
-    answer_dont_save(s);
-    return;
-  }
   if (s.session.path.empty()) {
     s.session.continue_after_save = true;  // dialogs.cpp runs the action once "Save as" succeeds
     open_file_dialog(s, FileAction::SaveSession);
@@ -297,7 +293,7 @@ void new_document(AppState& s) {
 }
 
 bool close_allowed(AppState& s) {
-  if (!s.dirty || s.session.quit_confirmed) return true;
+  if (!s.dirty || s.session.quit_confirmed || !s.has_character() || !s.has_cage()) return true;
   request(s, {PendingAction::Kind::Quit});
   return false;
 }

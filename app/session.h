@@ -35,8 +35,9 @@ void save_session_or_ask(AppState& s);
 
 // ---- Unsaved changes ----
 
-/// Runs `a` now when there is nothing unsaved; otherwise keeps it in `session.pending` for the
-/// "Unsaved changes" modal (Save / Don't save / Cancel). A second request while one waits is ignored.
+/// Runs `a` now when there is nothing unsaved (or no character and cage a session could keep);
+/// otherwise keeps it in `session.pending` for the "Unsaved changes" modal (Save / Don't save /
+/// Cancel). A second request while one waits is ignored.
 void request(AppState& s, const PendingAction& a);
 /// Runs an action (the modal's Save / Don't save): quits, clears, opens a dialog or a file.
 void run_pending_action(AppState& s, const PendingAction& a);

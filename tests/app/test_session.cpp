@@ -527,8 +527,9 @@ TEST_CASE("session: the viewer opens a session with its camera and keeps the doc
   REQUIRE(render::read_png(png, reopened).ok);
   REQUIRE(reopened.width == here.width);
   REQUIRE(reopened.height == here.height);
-  if (const char* keep = std::getenv("CAGELAB_TEST_OUTPUT")) fs::copy_file(png, std::string(keep) + "/reopened.png",
-                                                                           fs::copy_options::overwrite_existing);
+  // CAGELAB_TEST_OUTPUT=folder keeps the pictures for a look.
+  if (const char* keep = std::getenv("CAGELAB_TEST_OUTPUT"))
+    fs::copy_file(png, std::string(keep) + "/reopened.png", fs::copy_options::overwrite_existing);
   long same = 0, probes = 0;
   const int cx = s.ui.canvas_x + s.ui.canvas_width / 2, cy = s.ui.canvas_y + s.ui.canvas_height / 2;
   for (int dy = -100; dy <= 100; dy += 10)
@@ -551,6 +552,11 @@ TEST_CASE("session: the viewer opens a session with its camera and keeps the doc
   CHECK(v->frame());
   s.ui.quit_requested = true;
   CHECK(v->frame());
+  v->keep_window_images(true);
+  CHECK(v->frame());  // the question is on screen
+  if (const char* keep = std::getenv("CAGELAB_TEST_OUTPUT"))
+    CHECK(render::write_png(std::string(keep) + "/unsaved_changes.png", v->window_image()).ok);
+  CHECK(s.session.pending.kind == PendingAction::Kind::Quit);
   answer_dont_save(s);
   CHECK_FALSE(v->frame());
   fs::remove_all(dir);
