@@ -452,7 +452,7 @@ bool Viewer::frame() {
   // Minimised: nothing to draw (as in Dear ImGui's examples); sleep until something happens.
   if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) {
     glfwWaitEventsTimeout(0.1);
-    return !glfwWindowShouldClose(window_);
+    return !close_requested();
   }
   if (close_requested()) return false;
   guarded("internal error", [&] {
