@@ -10,6 +10,7 @@
 
 #include "app/fbx_importer_state.h"
 #include "app/scene_import.h"
+#include "app/session.h"
 #include "cagelab/binding.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
@@ -158,6 +159,20 @@ struct Executor {
     ch.character = ch.cage = true;
     return true;
   }
+  bool operator()(const ReplaceDocument& c) {
+    const Document& d = c.document;
+    const bool empty = !d.character && !d.cage;
+    if (!empty) {
+      if (!d.character || d.character->empty() || !d.cage || d.cage->empty()) return false;
+      if (d.cage_pose.rows() != d.cage->vertex_count() || d.cage_pose.cols() != 3 || !d.cage_pose.allFinite())
+        return false;
+    }
+    s.document = d;
+    if (empty) s.document.cage_pose.resize(0, 3);
+    ch.character = ch.cage = true;
+    ch.animation = true;
+    return true;
+  }
   bool operator()(const FlipCageOrientation&) {
     if (!s.has_cage()) return false;
     auto flipped = std::make_shared<Mesh>(*s.document.cage);
@@ -235,6 +250,8 @@ void update_after(AppState& s, const Change& ch) {
 
 std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
+}  // namespace
+
 void maybe_auto_bind(AppState& s) {
   if (!s.ui.auto_bind || !s.has_character() || !s.has_cage() || s.document.coords == CoordKind::None) return;
   if (cached_binding(s, s.document.coords)) return;
@@ -243,8 +260,6 @@ void maybe_auto_bind(AppState& s) {
   poll_weights(s);
   start_compute_weights(s, {s.document.coords});
 }
-
-}  // namespace
 
 Scene::Scene() = default;
 Scene::~Scene() = default;
@@ -414,6 +429,10 @@ void open_file(AppState& s, const std::string& path) {
     report_error(s, path + ": is a folder");
     return;
   }
+  if (is_session_file(path)) {
+    open_session(s, path);
+    return;
+  }
   if (ext == ".json") {
     load_camera(s, path);
     return;
@@ -428,7 +447,7 @@ void open_file(AppState& s, const std::string& path) {
   }
   if (!is_mesh_file(path)) {
     report_error(s, path + ": unknown file type '" + ext +
-                        "' (meshes .obj .off .ply, scenes .fbx .glb .gltf .dae, weights .txt, cameras .json)");
+                        "' (meshes .obj .off .ply, scenes .fbx .glb .gltf .dae, sessions .cagelab, weights .txt, cameras .json)");
     return;
   }
   if (!s.has_character()) {

@@ -73,10 +73,15 @@ struct FlipCageOrientation {};
 struct SetAnimation {
   std::shared_ptr<const KeyframeTrack> track;
 };
+/// A whole document at once (an opened session: meshes, paths, pose and coordinates in one undo step),
+/// or an empty one (File > New). The pose must match the cage.
+struct ReplaceDocument {
+  Document document;
+};
 
 using Command = std::variant<TranslateSelection, RotateSelection, ScaleSelection, SetHandlePositions, SetCagePose,
                              ResetPose, SetCoords, ReplaceCharacter, ReplaceCage, ReplaceScene, FlipCageOrientation,
-                             SetAnimation>;
+                             SetAnimation, ReplaceDocument>;
 
 /// Applies a document change. Consecutive applies with the same non-zero `gesture` (one mouse drag)
 /// make one undo step. Returns false, changing nothing, when the command cannot apply: pose edits
@@ -133,7 +138,7 @@ void add_recent_file(AppState& s, const std::string& path);
 /// Opens a dropped or recent file by its kind: a mesh with more vertices than the current cage
 /// becomes the character (so does any mesh without a character, and a smaller one without a cage
 /// becomes the cage); otherwise `ui.pending_drop` asks which it is. `.txt` loads weights, `.json`
-/// a camera.
+/// a camera, `.cagelab` a session (open_session).
 void open_file(AppState& s, const std::string& path);
 
 // ---- Weights ----
@@ -144,6 +149,9 @@ bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds);
 void cancel_compute_weights(AppState& s);
 /// Collects finished background results (call once a frame); true when the scene changed.
 bool poll_weights(AppState& s);
+/// With `ui.auto_bind` on, starts binding the document's coordinates in the background unless they are
+/// cached (a running job for an older document is cancelled first).
+void maybe_auto_bind(AppState& s);
 /// Blocks until the background job ends, then polls (tests, batch runs).
 void wait_for_weights(AppState& s);
 /// The cached binding of `kind` for the current character and cage, or null.

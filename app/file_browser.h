@@ -60,5 +60,6 @@ std::vector<FileFilter> weights_filters();  ///< .txt
 std::vector<FileFilter> camera_filters();   ///< .json
 std::vector<FileFilter> scene_filters();    ///< FBX, glTF, GLB, Collada
 std::vector<FileFilter> animation_filters();  ///< CageLab animations (.txt)
+std::vector<FileFilter> session_filters();  ///< .cagelab
 
 }  // namespace cagelab::app

@@ -78,7 +78,7 @@ void draw_fbx_importer_panel(AppState& s) {
   ImGui::PushID("fbx");
   const bool reading = scene_read_running(s);
   ImGui::BeginDisabled(reading);
-  if (ImGui::Button("Open scene...")) open_file_dialog(s, FileAction::OpenScene);
+  if (ImGui::Button("Open scene...")) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenScene});
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("FBX, glTF / GLB or Collada; nodes named Character and Cage are picked by their names");
