@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app/animation_state.h"
+#include "app/compare_view.h"
 #include "app/file_browser.h"
 #include "app/weights_worker.h"
 #include "cagelab/cage_check.h"
@@ -49,6 +50,7 @@ struct CachedBinding {
   CoordKind kind = CoordKind::None;
   std::shared_ptr<const Binding> binding;
   std::string origin;  ///< "computed in 1.2 s" or the weights file it came from
+  double seconds = 0.0;  ///< bind time (0 for weights read from a file)
 };
 
 /// Derived from the document and the binding cache by refresh_scene().
@@ -106,6 +108,7 @@ enum class FileAction {
   OpenScene,
   LoadPose,
   SnapshotFolder,
+  OpenSecondCage,  ///< the comparison view's second cage
 };
 
 /// A mouse drag on the canvas, latched at the press.
@@ -187,6 +190,7 @@ struct AppState {
   bool dirty = false;                 ///< changed since loaded / saved
   std::uint64_t document_revision = 0;  ///< bumped by every apply()
   AnimationState animation;           ///< keyframes, playhead, exports (animation_state.h)
+  CompareState compare;               ///< split views and the Metrics window (compare_view.h)
 
   AppState() = default;
   AppState(const AppState&) = delete;

@@ -675,7 +675,10 @@ bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds) {
   return true;
 }
 
-void cancel_compute_weights(AppState& s) { s.ui.worker.cancel(); }
+void cancel_compute_weights(AppState& s) {
+  s.ui.worker.cancel();
+  s.compare.bind_requested = false;  // and the comparison view does not start the next one
+}
 
 bool poll_weights(AppState& s) {
   bool changed = false;
@@ -691,7 +694,7 @@ bool poll_weights(AppState& s) {
     origin.precision(2);
     origin << std::fixed << "computed in " << r.seconds << " s";
     auto& cache = s.bindings;
-    cache.push_back({r.character, r.cage, r.kind, r.binding, origin.str()});
+    cache.push_back({r.character, r.cage, r.kind, r.binding, origin.str(), r.seconds});
     // Keep the cache small, but never drop what the document uses now.
     while (cache.size() > kMaxCachedBindings) {
       auto victim = std::find_if(cache.begin(), cache.end(), [&](const CachedBinding& e) {

@@ -17,6 +17,7 @@
 
 #include "app/animation_state.h"
 #include "app/commands.h"
+#include "app/compare_renderer.h"
 #include "app/interaction.h"
 #include "app/panels/panels.h"
 #include "app/settings.h"
@@ -195,6 +196,7 @@ Viewer::~Viewer() {
     }
   }
   if (window_) glfwMakeContextCurrent(window_);
+  compare_renderer_.reset();
   canvas_.reset();
   if (imgui_ready_) {
     ImGui_ImplOpenGL3_Shutdown();
@@ -340,6 +342,8 @@ void Viewer::layout_and_panels() {
   s.ui.canvas_y = static_cast<int>(std::lround(lo.y * ps));
   s.ui.canvas_width = cw;
   s.ui.canvas_height = ch;
+  // Comparison view: the canvas narrows to the view under the mouse.
+  layout_compare_views(s, s.ui.canvas_x, s.ui.canvas_y, cw, ch, io.MousePos.x * ps, io.MousePos.y * ps);
   // Frame the scene at start (unless a camera was given) and whenever a different character opens.
   if (s.has_character() && (!framed_ || s.document.character != framed_character_)) {
     if (framed_character_ || !framed_) frame_all(s);
@@ -348,10 +352,16 @@ void Viewer::layout_and_panels() {
   framed_character_ = s.document.character;
   (void)resized;
 
-  handle_shortcuts(s);
-  handle_canvas_mouse(s, io.MousePos.x * ps - s.ui.canvas_x, io.MousePos.y * ps - s.ui.canvas_y);
+  handle_compare_input(s, io.MousePos.x * ps - s.ui.canvas_x, io.MousePos.y * ps - s.ui.canvas_y);
   const Mode effective = s.ui.drag.active ? s.ui.drag.mode : effective_mode(s, io.KeyShift, io.KeyAlt, io.KeyCtrl);
   draw_canvas_overlay(s, lo, hi, effective);
+  draw_compare_overlay(s, lo, hi);
+  draw_metrics_window(s);
+}
+
+CompareRenderer& Viewer::compare_renderer() {
+  if (!compare_renderer_) compare_renderer_ = std::make_unique<CompareRenderer>();
+  return *compare_renderer_;
 }
 
 render::Image Viewer::canvas_image(int scale, bool transparent) {
@@ -361,8 +371,10 @@ render::Image Viewer::canvas_image(int scale, bool transparent) {
   o.weight_scale = s.view.normalise_weights ? 1.0f / weight_max_ : 1.0f;
   o.transparent_background = transparent;
   glfwMakeContextCurrent(window_);
+  update_compare(s);
   sync_canvas();
   const int k = std::clamp(scale, 1, 8);
+  if (comparing(s)) return compare_renderer().render_image(s, *canvas_, o, k);
   return canvas_->render_image(s.view.camera, o, s.ui.canvas_width * k, s.ui.canvas_height * k);
 }
 
@@ -402,7 +414,8 @@ bool Viewer::frame() {
   glfwMakeContextCurrent(window_);
   // Sleep between events only when nothing moves on its own (binding, drags, playback, recording).
   const bool busy = s.ui.worker.busy() || s.ui.drag.active || options_.quit_after_frames > 0 || benchmarking_ ||
-                    !dropped_.empty() || options_.hidden || s.animation.playing || animation_job_running(s);
+                    !dropped_.empty() || options_.hidden || s.animation.playing || animation_job_running(s) ||
+                    metrics_pending(s);
   if (busy || idle_frames_ < 3) glfwPollEvents();
   else
     glfwWaitEventsTimeout(0.25);
@@ -432,6 +445,7 @@ bool Viewer::frame() {
   layout_and_panels();
   ImGui::Render();
 
+  update_compare(s);
   sync_canvas();
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(window_, &fbw, &fbh);
@@ -445,7 +459,9 @@ bool Viewer::frame() {
   o.transparent_background = false;
   const render::Viewport cv{s.ui.canvas_x, fbh - s.ui.canvas_y - s.ui.canvas_height, s.ui.canvas_width,
                             s.ui.canvas_height};
-  if (cv.width > 1 && cv.height > 1) canvas_->draw(s.view.camera, o, cv);
+  if (comparing(s)) compare_renderer().draw(s, *canvas_, o, fbh);
+  else if (cv.width > 1 && cv.height > 1)
+    canvas_->draw(s.view.camera, o, cv);
   glViewport(0, 0, fbw, fbh);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   if (keep_window_image_) last_window_image_ = render::read_pixels(0, 0, fbw, fbh);

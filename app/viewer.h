@@ -17,6 +17,8 @@ class Canvas;
 
 namespace cagelab::app {
 
+class CompareRenderer;
+
 struct ViewerOptions {
   std::string character_path;  ///< with cage_path: opened at start (bound in the background)
   std::string cage_path;
@@ -81,11 +83,13 @@ class Viewer {
   void layout_and_panels();
   void update_title();
   void update_scene_bounds();
+  CompareRenderer& compare_renderer();
 
   ViewerOptions options_;
   GLFWwindow* window_ = nullptr;
   std::unique_ptr<AppState> state_;
   std::unique_ptr<render::Canvas> canvas_;
+  std::unique_ptr<CompareRenderer> compare_renderer_;  ///< views 2-4 of the comparison view
   std::string config_folder_;
   std::string ini_path_;
   std::vector<std::string> dropped_;

@@ -11,7 +11,7 @@ namespace {
 ImU32 to_u32(const std::array<float, 3>& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c[0], c[1], c[2], 1.0f)); }
 }  // namespace
 
-void draw_weight_legend(AppState& s, ImDrawList* dl, ImVec2 pos, float width) {
+void draw_jet_bar(ImDrawList* dl, ImVec2 pos, float width, double top, const char* unit) {
   const float h = ImGui::GetFontSize() * 0.9f;
   const int segments = 16;
   for (int i = 0; i < segments; ++i) {
@@ -22,15 +22,22 @@ void draw_weight_legend(AppState& s, ImDrawList* dl, ImVec2 pos, float width) {
     dl->AddRectFilledMultiColor(p0, p1, ca, cb, cb, ca);
   }
   dl->AddRect(pos, ImVec2(pos.x + width, pos.y + h), IM_COL32(0, 0, 0, 160));
-  const float top = s.view.render.weight_scale > 0 ? 1.0f / s.view.render.weight_scale : 1.0f;
   char label[32];
   const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
   const float ty = pos.y + h + 2.0f;
   dl->AddText(ImVec2(pos.x, ty), text, "0");
-  snprintf(label, sizeof label, "%.2g", 0.5 * top);
+  snprintf(label, sizeof label, "%.2g%s", 0.5 * top, unit);
   dl->AddText(ImVec2(pos.x + width * 0.5f - ImGui::CalcTextSize(label).x * 0.5f, ty), text, label);
-  snprintf(label, sizeof label, "%.2g", double(top));
+  snprintf(label, sizeof label, "%.2g%s", top, unit);
   dl->AddText(ImVec2(pos.x + width - ImGui::CalcTextSize(label).x, ty), text, label);
+}
+
+void draw_weight_legend(AppState& s, ImDrawList* dl, ImVec2 pos, float width) {
+  const float top = s.view.render.weight_scale > 0 ? 1.0f / s.view.render.weight_scale : 1.0f;
+  draw_jet_bar(dl, pos, width, top, "");
+  const float h = ImGui::GetFontSize() * 0.9f;
+  const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
+  const float ty = pos.y + h + 2.0f;
   if (s.view.render.show_negative) {
     const ImVec2 q(pos.x, ty + ImGui::GetFontSize() + 4.0f);
     dl->AddRectFilled(q, ImVec2(q.x + h, q.y + h), to_u32(s.view.render.negative_colour));

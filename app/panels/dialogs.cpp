@@ -37,6 +37,9 @@ void open_file_dialog(AppState& s, FileAction action) {
   switch (action) {
     case FileAction::OpenCharacter: b.open("Open a character", K::OpenFile, start_folder(s, d.character_path), mesh_filters()); break;
     case FileAction::OpenCage: b.open("Open a cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters()); break;
+    case FileAction::OpenSecondCage:
+      b.open("Open a second cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters());
+      break;
     case FileAction::SaveCharacter:
       b.open("Save the character", K::SaveFile, start_folder(s, d.character_path), mesh_filters(),
              stem_with(d.character_path, "_posed.obj"));
@@ -63,6 +66,7 @@ void run_file_action(AppState& s, FileAction action, const std::string& path) {
   switch (action) {
     case FileAction::OpenCharacter: load_character(s, path); break;
     case FileAction::OpenCage: load_cage(s, path); break;
+    case FileAction::OpenSecondCage: load_second_cage(s, path); break;
     case FileAction::SaveCharacter: save_character(s, path); break;
     case FileAction::SaveCage: save_cage(s, path); break;
     case FileAction::LoadWeights: load_weights(s, path); break;

@@ -63,6 +63,8 @@ void draw_menu_bar(AppState& s) {
     ImGui::MenuItem("Handles", nullptr, &s.view.render.draw_handles);
     ImGui::MenuItem("Cage weights", "V", &s.view.render.show_weights);
     ImGui::Separator();
+    draw_compare_menu(s);
+    ImGui::Separator();
     ImGui::ColorEdit3("Background", s.view.render.background.data(), ImGuiColorEditFlags_NoInputs);
     if (ImGui::MenuItem("Snapshot", "P")) s.ui.snapshot_requested = true;
     ImGui::EndMenu();

@@ -34,6 +34,16 @@ void run_file_action(AppState& s, FileAction action, const std::string& path);
 /// A horizontal jet-map bar with 0 / 0.5 / 1 labels (scaled by 1 / value_scale) and, when
 /// `show_negative`, a swatch for negative weights.
 void draw_weight_legend(AppState& s, ImDrawList* dl, ImVec2 pos, float width);
+/// A horizontal jet-map bar labelled 0, top / 2 and top (followed by `unit`).
+void draw_jet_bar(ImDrawList* dl, ImVec2 pos, float width, double top, const char* unit);
+
+// The comparison view (panels/compare_panel.cpp) and the Metrics window (panels/metrics_panel.cpp).
+/// View > Comparison and View > Metrics.
+void draw_compare_menu(AppState& s);
+/// The comparison toolbar over the canvas and each view's caption (its coordinates, binding progress,
+/// the heat map's numbers and legend); the rectangle is the whole canvas in ImGui units.
+void draw_compare_overlay(AppState& s, ImVec2 canvas_min, ImVec2 canvas_max);
+void draw_metrics_window(AppState& s);
 
 /// The shortcuts, as rows of (keys, action), for the Help window and the README.
 struct Shortcut {
