@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "app/commands.h"
-#include "render/gl_objects.h"
+#include "render/offscreen.h"
 
 namespace cagelab::app {
 
@@ -118,25 +118,14 @@ render::Image CompareRenderer::render_image(const AppState& s, render::Canvas& m
                                             const render::RenderOptions& options, int scale) {
   const CompareState& c = s.compare;
   const int width = c.canvas_width * scale, height = c.canvas_height * scale;
-  GLint previous = 0;
-  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
-  GLint previous_viewport[4];
-  glGetIntegerv(GL_VIEWPORT, previous_viewport);
-  render::Framebuffer fb(width, height);
-  fb.bind();
-  glViewport(0, 0, width, height);
-  // The gaps between the views: a darker background.
-  const auto& bg = options.background;
-  glClearColor(bg[0] * 0.6f, bg[1] * 0.6f, bg[2] * 0.6f, options.transparent_background ? 0.0f : 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  draw_views(s, main, options, scale, c.canvas_x, c.canvas_y, height);
-  glFinish();
-  render::Image img = render::read_pixels(0, 0, width, height);
-  glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous));
-  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2], previous_viewport[3]);
-  if (!options.transparent_background)
-    for (size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-  return img;
+  return render::render_offscreen(width, height, options.transparent_background, [&] {
+    glViewport(0, 0, width, height);
+    // The gaps between the views: a darker background.
+    const auto& bg = options.background;
+    glClearColor(bg[0] * 0.6f, bg[1] * 0.6f, bg[2] * 0.6f, options.transparent_background ? 0.0f : 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_views(s, main, options, scale, c.canvas_x, c.canvas_y, height);
+  });
 }
 
 }  // namespace cagelab::app

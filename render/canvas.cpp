@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "render/geometry.h"
+#include "render/offscreen.h"
 #include "render/shaders.h"
 
 namespace cagelab::render {
@@ -167,20 +168,8 @@ void Canvas::draw(const Camera& camera, const RenderOptions& o, const Viewport& 
 }
 
 Image Canvas::render_image(const Camera& camera, const RenderOptions& options, int width, int height) {
-  GLint previous = 0;
-  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
-  GLint previous_viewport[4];
-  glGetIntegerv(GL_VIEWPORT, previous_viewport);
-  Framebuffer fb(width, height);
-  fb.bind();
-  draw(camera, options, Viewport{0, 0, width, height});
-  glFinish();
-  Image img = read_pixels(0, 0, width, height);
-  glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous));
-  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2], previous_viewport[3]);
-  if (!options.transparent_background)
-    for (size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-  return img;
+  return render_offscreen(width, height, options.transparent_background,
+                          [&] { draw(camera, options, Viewport{0, 0, width, height}); });
 }
 
 }  // namespace cagelab::render

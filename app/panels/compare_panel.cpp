@@ -19,35 +19,36 @@ const ImGuiWindowFlags kFloating = ImGuiWindowFlags_NoDecoration | ImGuiWindowFl
                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                    ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
 
-/// A combo of the comparison's coordinate types; true when `kind` changed.
-bool kind_combo(const char* id, CoordKind& kind, float width) {
-  bool changed = false;
+/// A combo over `options`, each named by `label`: the chosen option, or `current`.
+template <class T, size_t N>
+T choice_combo(const char* id, T current, const T (&options)[N], const char* (*label)(T), float width) {
+  T chosen = current;
   ImGui::SetNextItemWidth(width);
-  if (ImGui::BeginCombo(id, coord_kind_label(kind))) {
-    for (CoordKind k : kCompareKinds)
-      if (ImGui::Selectable(coord_kind_label(k), k == kind)) changed = k != kind, kind = k;
+  if (ImGui::BeginCombo(id, label(current))) {
+    for (T o : options)
+      if (ImGui::Selectable(label(o), o == current)) chosen = o;
     ImGui::EndCombo();
   }
+  return chosen;
+}
+
+/// A combo of the comparison's coordinate types; true when `kind` changed.
+bool kind_combo(const char* id, CoordKind& kind, float width) {
+  const CoordKind chosen = choice_combo(id, kind, kCompareKinds, coord_kind_label, width);
+  const bool changed = chosen != kind;
+  kind = chosen;
   return changed;
 }
 
 void layout_combo(AppState& s, float width) {
-  ImGui::SetNextItemWidth(width);
-  if (ImGui::BeginCombo("##layout", compare_layout_label(s.compare.layout))) {
-    for (CompareLayout l : kLayouts)
-      if (ImGui::Selectable(compare_layout_label(l), l == s.compare.layout)) set_compare_layout(s, l);
-    ImGui::EndCombo();
-  }
+  const CompareLayout l = choice_combo("##layout", s.compare.layout, kLayouts, compare_layout_label, width);
+  if (l != s.compare.layout) set_compare_layout(s, l);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Split the canvas into linked views");
 }
 
 void mode_combo(AppState& s, float width) {
-  ImGui::SetNextItemWidth(width);
-  if (ImGui::BeginCombo("##compare_mode", compare_mode_label(s.compare.mode))) {
-    for (CompareMode m : kModes)
-      if (ImGui::Selectable(compare_mode_label(m), m == s.compare.mode)) set_compare_mode(s, m);
-    ImGui::EndCombo();
-  }
+  const CompareMode m = choice_combo("##compare_mode", s.compare.mode, kModes, compare_mode_label, width);
+  if (m != s.compare.mode) set_compare_mode(s, m);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Coordinate types: the same pose under each view's coordinates\n"
                       "Handle weights: the selected handles' weights under each type\n"

@@ -7,37 +7,15 @@
 
 #include "app/panels/panels.h"
 #include "app/viewer.h"
-#include "app_test_util.h"
+#include "viewer_test_util.h"
 #include "render/canvas.h"
 #include "render/gl_context.h"
 
 using namespace cagelab;
 using namespace cagelab::app;
 
-namespace {
-
-std::unique_ptr<Viewer> open_viewer(std::string& error) {
-  ViewerOptions o;
-  o.character_path = cagelab_test::asset("character.obj");
-  o.cage_path = cagelab_test::asset("cage.obj");
-  o.hidden = true;
-  o.use_config = false;
-  o.width = 1280;
-  o.height = 800;
-  o.vsync = false;
-  return Viewer::create(o, error);
-}
-
-}  // namespace
-
 TEST_CASE("the viewer starts on the default scene, draws every panel and writes snapshots", "[app]") {
-  std::string error;
-  std::unique_ptr<Viewer> v = open_viewer(error);
-  if (!v) {
-    WARN("skipped: " << error);
-    SUCCEED();
-    return;
-  }
+  CAGELAB_REQUIRE_VIEWER(v);
   AppState& s = v->state();
   REQUIRE(s.has_character());
   REQUIRE(s.has_cage());
