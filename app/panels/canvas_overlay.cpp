@@ -52,8 +52,10 @@ void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   // Rectangle selection in progress.
   const CanvasDrag& d = s.ui.drag;
   if (d.active && d.moved && d.button == 0 && (d.mode == Mode::Select || d.mode == Mode::Deselect)) {
-    const ImVec2 a(lo.x + static_cast<float>(d.start_x) * to_ui, lo.y + static_cast<float>(d.start_y) * to_ui);
-    const ImVec2 b(lo.x + static_cast<float>(d.last_x) * to_ui, lo.y + static_cast<float>(d.last_y) * to_ui);
+    // Drag positions are from the corner of the view being dragged in (the whole canvas unless split).
+    const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
+    const ImVec2 a(o.x + static_cast<float>(d.start_x) * to_ui, o.y + static_cast<float>(d.start_y) * to_ui);
+    const ImVec2 b(o.x + static_cast<float>(d.last_x) * to_ui, o.y + static_cast<float>(d.last_y) * to_ui);
     const ImU32 c = d.mode == Mode::Select ? IM_COL32(255, 80, 60, 255) : IM_COL32(80, 140, 255, 255);
     dl->AddRectFilled(ImVec2(std::min(a.x, b.x), std::min(a.y, b.y)), ImVec2(std::max(a.x, b.x), std::max(a.y, b.y)),
                       (c & 0x00ffffff) | 0x30000000);

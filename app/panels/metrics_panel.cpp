@@ -30,6 +30,9 @@ void draw_metrics_window(AppState& s) {
   CompareState& c = s.compare;
   if (!c.show_metrics) return;
   const float fs = ImGui::GetFontSize();
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + s.ui.left_width + fs, vp->WorkPos.y + vp->WorkSize.y - fs * 16.0f),
+                          ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(fs * 58.0f, fs * 14.0f), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Metrics", &c.show_metrics)) {
     ImGui::End();
