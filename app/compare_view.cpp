@@ -178,7 +178,6 @@ void update_metrics(AppState& s) {
                                    return e.ready && (e.character != s.document.character || e.cage != s.document.cage);
                                  }),
                   c.metrics.end());
-  c.pose_differences.clear();
   if (!c.show_metrics || !s.has_character() || !s.has_cage()) return;
   for (CoordKind kind : kCompareKinds) {
     const std::shared_ptr<const Binding> b = find_binding(s, s.document.cage, kind);
@@ -197,7 +196,13 @@ void update_metrics(AppState& s) {
       c.metrics.push_back(std::move(e));
     }
   }
-  // Pose differences against the document's coordinates, from the posed characters the views keep.
+}
+
+/// The current pose's differences against the document's coordinates, from the posed characters kept.
+void update_pose_differences(AppState& s) {
+  CompareState& c = s.compare;
+  c.pose_differences.clear();
+  if (!c.show_metrics || !s.has_character() || !s.has_cage()) return;
   const Eigen::MatrixXd* ref = posed_vertices(s, s.document.cage, s.document.coords, nullptr);
   if (!ref) return;
   const double diag = bbox_diagonal(s.document.character->V);
@@ -276,15 +281,15 @@ void layout_compare_views(AppState& s, int x, int y, int width, int height, doub
   const int n = view_count(c.layout);
   const int cols = n == 1 ? 1 : 2, rows = n == 4 ? 2 : 1;
   const int gap = n == 1 ? 0 : std::max(1, static_cast<int>(std::lround(2.0 * s.ui.pixel_scale)));
+  // Every view the same size, so that linked cameras project the same scene to the same pixels.
+  const int w = std::max(1, (width - gap * (cols - 1)) / cols), h = std::max(1, (height - gap * (rows - 1)) / rows);
   for (int k = 0; k < n; ++k) {
     const int col = k % cols, row = k / cols;
     CompareViewSlot& v = c.views[static_cast<size_t>(k)];
-    const int x0 = x + col * width / cols, x1 = x + (col + 1) * width / cols;
-    const int y0 = y + row * height / rows, y1 = y + (row + 1) * height / rows;
-    v.x = x0;
-    v.y = y0;
-    v.width = std::max(1, x1 - x0 - (col + 1 < cols ? gap : 0));
-    v.height = std::max(1, y1 - y0 - (row + 1 < rows ? gap : 0));
+    v.x = x + col * (w + gap);
+    v.y = y + row * (h + gap);
+    v.width = w;
+    v.height = h;
   }
   // The camera bounds follow the scene in every view (update_scene_bounds sets the linked camera's).
   for (CompareViewSlot& v : c.views) {
@@ -446,6 +451,7 @@ void update_compare(AppState& s) {
   if (!s.has_character()) {
     c.poses.clear();
     update_difference(s);
+    update_pose_differences(s);
     return;
   }
   // What the views, the heat map and the Metrics window need posed.
@@ -514,6 +520,7 @@ void update_compare(AppState& s) {
     }
   }
   update_difference(s);
+  update_pose_differences(s);
 }
 
 MetricsRow compute_metrics_row(const Mesh& character, const Mesh& cage, const Binding& binding, double bind_seconds) {

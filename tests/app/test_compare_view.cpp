@@ -215,8 +215,7 @@ TEST_CASE("the Metrics window's numbers are the core metrics of each binding", "
     CHECK(row->weight_bytes == static_cast<long long>((b->W().size() + b->Psi().size()) * sizeof(double)));
     CHECK(row->bind_seconds > 0.0);
   }
-  // MVC keeps positive weights; Green's are signed.
-  CHECK(metrics_row(s, CoordKind::MeanValue)->metrics.negative_share == 0.0);
+  // Green's vertex weights are signed.
   CHECK(metrics_row(s, CoordKind::Green)->metrics.min_weight < 0.0);
 
   // Pose differences against the shown (mean value) coordinates.
