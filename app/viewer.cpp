@@ -355,7 +355,7 @@ void Viewer::layout_and_panels() {
   handle_compare_input(s, io.MousePos.x * ps - s.ui.canvas_x, io.MousePos.y * ps - s.ui.canvas_y);
   const Mode effective = s.ui.drag.active ? s.ui.drag.mode : effective_mode(s, io.KeyShift, io.KeyAlt, io.KeyCtrl);
   draw_canvas_overlay(s, lo, hi, effective);
-  draw_compare_overlay(s, lo, hi);
+  draw_compare_overlay(s, lo, hi, effective);
   draw_metrics_window(s);
 }
 

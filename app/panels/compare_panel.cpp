@@ -149,7 +149,7 @@ void draw_compare_menu(AppState& s) {
   ImGui::MenuItem("Metrics", nullptr, &s.compare.show_metrics);
 }
 
-void draw_compare_overlay(AppState& s, ImVec2 lo, ImVec2 hi) {
+void draw_compare_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   CompareState& c = s.compare;
   const float fs = ImGui::GetFontSize();
   const float to_ui = static_cast<float>(1.0 / std::max(s.ui.pixel_scale, 1e-6));
@@ -157,10 +157,10 @@ void draw_compare_overlay(AppState& s, ImVec2 lo, ImVec2 hi) {
   ImGui::SetNextWindowPos(ImVec2(lo.x + 6.0f, lo.y + fs * 1.9f), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.7f);
   if (ImGui::Begin("##compare_toolbar", nullptr, kFloating)) {
-    layout_combo(s, fs * 9.0f);
+    layout_combo(s, fs * 11.0f);
     if (comparing(s)) {
       ImGui::SameLine();
-      mode_combo(s, fs * 9.0f);
+      mode_combo(s, fs * 11.0f);
       ImGui::SameLine();
       bool linked = c.link_cameras;
       if (ImGui::Checkbox("Link cameras", &linked)) set_link_cameras(s, linked);
@@ -192,7 +192,9 @@ void draw_compare_overlay(AppState& s, ImVec2 lo, ImVec2 hi) {
   }
   // Captions: above the hint line for views on the bottom row.
   const ImGuiStyle& style = ImGui::GetStyle();
-  const float hint = fs + 2.0f * style.FramePadding.y;
+  const std::string hint_text = mode_hint(s, effective);  // as tall as draw_canvas_overlay's hint line
+  const float hint = ImGui::CalcTextSize(hint_text.c_str(), nullptr, false, hi.x - lo.x - 2.0f * style.WindowPadding.x).y +
+                     2.0f * style.FramePadding.y;
   for (int k = 0; k < view_count(c.layout); ++k) {
     const CompareViewSlot& v = c.views[static_cast<size_t>(k)];
     const bool bottom = (v.y + v.height) * to_ui >= hi.y - 2.0f;

@@ -31,10 +31,10 @@ void draw_metrics_window(AppState& s) {
   if (!c.show_metrics) return;
   const float fs = ImGui::GetFontSize();
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + s.ui.left_width + fs, vp->WorkPos.y + vp->WorkSize.y - fs * 16.0f),
-                          ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(fs * 58.0f, fs * 14.0f), ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin("Metrics", &c.show_metrics)) {
+  // Bottom-left of the canvas, above the hint line; as large as the table.
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + s.ui.left_width + fs, vp->WorkPos.y + vp->WorkSize.y - fs * 3.5f),
+                          ImGuiCond_FirstUseEver, ImVec2(0.0f, 1.0f));
+  if (!ImGui::Begin("Metrics", &c.show_metrics, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::End();
     return;
   }
@@ -65,10 +65,9 @@ void draw_metrics_window(AppState& s) {
     ImGui::TextDisabled("computing metrics...");
   }
 
-  const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit |
-                                ImGuiTableFlags_ScrollX;
-  const char* headers[] = {"coordinates", "min weight",   "negative share", "locality", "falloff radius", "smoothness",
-                           "rest error",  "bind time", "memory",         "pose max diff", "pose RMS diff"};
+  const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit;
+  const char* headers[] = {"coordinates", "min weight", "negative", "locality", "falloff", "smoothness",
+                           "rest error",  "bind",       "memory",   "pose max", "pose RMS"};
   const char* tips[] = {"",
                         "smallest weight",
                         "share of negative weights",

@@ -42,7 +42,7 @@ void draw_jet_bar(ImDrawList* dl, ImVec2 pos, float width, double top, const cha
 void draw_compare_menu(AppState& s);
 /// The comparison toolbar over the canvas and each view's caption (its coordinates, binding progress,
 /// the heat map's numbers and legend); the rectangle is the whole canvas in ImGui units.
-void draw_compare_overlay(AppState& s, ImVec2 canvas_min, ImVec2 canvas_max);
+void draw_compare_overlay(AppState& s, ImVec2 canvas_min, ImVec2 canvas_max, Mode effective_mode);
 void draw_metrics_window(AppState& s);
 
 /// The shortcuts, as rows of (keys, action), for the Help window and the README.

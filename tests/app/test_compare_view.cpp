@@ -23,6 +23,7 @@ namespace {
 /// Frames until the background binding and metrics are done (and the views follow).
 void settle(Viewer& v) {
   AppState& s = v.state();
+  REQUIRE(v.frame());  // the frame that starts what the last changes need
   for (int i = 0; i < 200000 && (s.ui.worker.busy() || metrics_pending(s) || s.compare.bind_requested); ++i)
     REQUIRE(v.frame());
   REQUIRE(v.frame());
@@ -174,8 +175,19 @@ TEST_CASE("two views: the character in both halves, the same silhouette at rest,
   CHECK(blue_posed < blue_rest - 0.05);
   save_window(*v, "compare_two.png");
 
-  // Unlinked cameras: turning view 2's camera changes its silhouette only.
+  // Handle weights: both views show the selected paw handles' weights (blue far from the paw).
   s.compare.show_difference = false;
+  set_compare_mode(s, CompareMode::Weights);
+  CHECK(s.view.render.show_weights);
+  REQUIRE(v->frame());
+  const render::Image weights = v->canvas_image(1, false);
+  INFO("blue share of the weight views: " << blue_share(s, weights, 0) << ", " << blue_share(s, weights, 1));
+  CHECK(blue_share(s, weights, 0) > 0.3);
+  CHECK(blue_share(s, weights, 1) > 0.3);
+  set_compare_mode(s, CompareMode::Deformation);
+  CHECK_FALSE(s.view.render.show_weights);
+
+  // Unlinked cameras: turning view 2's camera changes its silhouette only.
   set_link_cameras(s, false);
   REQUIRE(v->frame());
   const render::Image before = v->canvas_image(1, false);
@@ -299,8 +311,11 @@ TEST_CASE("four views: mean value, Green, harmonic and the heat map", "[app][slo
   }
   select_handles(s, paw_handles(s, 0.25), SelectOp::Replace);
   REQUIRE(apply(s, TranslateSelection{Eigen::RowVector3d(0.0, 0.4, 0.0)}));
-  REQUIRE(v->frame());
-  s.compare.show_metrics = true;
   settle(*v);
   save_window(*v, "compare_four.png");
+  s.compare.show_metrics = true;
+  settle(*v);
+  REQUIRE(metrics_row(s, CoordKind::Harmonic));
+  CHECK(metrics_row(s, CoordKind::Harmonic)->metrics.negative_share == 0.0);  // harmonic weights are never negative
+  save_window(*v, "compare_metrics.png");
 }
