@@ -434,14 +434,20 @@ void open_file(AppState& s, const std::string& path) {
   s.ui.pending_drop = path;
 }
 
-bool load_character(AppState& s, const std::string& path) {
+std::shared_ptr<const Mesh> read_mesh_file(AppState& s, const std::string& path) {
   auto m = std::make_shared<Mesh>();
   const Status st = read_mesh(path, *m);
   if (!st) {
     report_error(s, st.message);
-    return false;
+    return nullptr;
   }
   for (const auto& w : st.warnings) report(s, MessageLevel::Warning, path + ": " + w);
+  return m;
+}
+
+bool load_character(AppState& s, const std::string& path) {
+  const std::shared_ptr<const Mesh> m = read_mesh_file(s, path);
+  if (!m) return false;
   if (!apply(s, ReplaceCharacter{m, path})) {
     report_error(s, path + ": the mesh is empty");
     return false;
@@ -455,13 +461,8 @@ bool load_character(AppState& s, const std::string& path) {
 }
 
 bool load_cage(AppState& s, const std::string& path) {
-  auto m = std::make_shared<Mesh>();
-  const Status st = read_mesh(path, *m);
-  if (!st) {
-    report_error(s, st.message);
-    return false;
-  }
-  for (const auto& w : st.warnings) report(s, MessageLevel::Warning, path + ": " + w);
+  const std::shared_ptr<const Mesh> m = read_mesh_file(s, path);
+  if (!m) return false;
   if (!apply(s, ReplaceCage{m, path})) {
     report_error(s, path + ": the mesh is empty");
     return false;

@@ -100,6 +100,8 @@ Eigen::RowVector3d selection_centroid(const AppState& s);
 
 // ---- Files (errors go to report(); a failed load changes nothing) ----
 
+/// Reads a mesh file, reporting its warnings; null (with the error reported) when it cannot.
+std::shared_ptr<const Mesh> read_mesh_file(AppState& s, const std::string& path);
 bool load_character(AppState& s, const std::string& path);
 bool load_cage(AppState& s, const std::string& path);
 /// Both files at once (one undo step); used at start-up and by `view --mesh --cage`.

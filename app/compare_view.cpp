@@ -10,7 +10,6 @@
 #include "app/commands.h"
 #include "app/interaction.h"
 #include "cagelab/binding.h"
-#include "cagelab/io/read_mesh.h"
 
 namespace cagelab::app {
 
@@ -401,17 +400,12 @@ void handle_compare_input(AppState& s, double mx, double my) {
 }
 
 bool load_second_cage(AppState& s, const std::string& path) {
-  auto m = std::make_shared<Mesh>();
-  const Status st = read_mesh(path, *m);
-  if (!st) {
-    report_error(s, st.message);
-    return false;
-  }
+  const std::shared_ptr<const Mesh> m = read_mesh_file(s, path);
+  if (!m) return false;
   if (m->empty()) {
     report_error(s, path + ": the mesh is empty");
     return false;
   }
-  for (const auto& w : st.warnings) report(s, MessageLevel::Warning, path + ": " + w);
   SecondCage& c = s.compare.second;
   c.mesh = m;
   c.path = path;
