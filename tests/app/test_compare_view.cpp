@@ -3,7 +3,7 @@
 // value and Green coordinates give the same silhouette; the difference heat map is blue at rest and
 // not after a pose change; unlinked cameras and the second cage move one view only; the Metrics
 // window's numbers are those of cagelab/metrics.h. With CAGELAB_SCREENSHOT_DIR set, the window
-// (UI included) is written there as compare_two.png / compare_four.png.
+// (UI included) is written there as compare_*.png.
 #include <cstdlib>
 #include <filesystem>
 
@@ -184,6 +184,7 @@ TEST_CASE("two views: the character in both halves, the same silhouette at rest,
   INFO("blue share of the weight views: " << blue_share(s, weights, 0) << ", " << blue_share(s, weights, 1));
   CHECK(blue_share(s, weights, 0) > 0.3);
   CHECK(blue_share(s, weights, 1) > 0.3);
+  save_window(*v, "compare_weights.png");
   set_compare_mode(s, CompareMode::Deformation);
   CHECK_FALSE(s.view.render.show_weights);
 
@@ -284,6 +285,8 @@ TEST_CASE("second cage: its own binding and pose in view 2", "[app][deform]") {
   CHECK(mask_difference(view_mask(s, rest, 0), view_mask(s, posed, 0)) < 0.001);
   CHECK(mask_difference(view_mask(s, rest, 1), view_mask(s, posed, 1)) > 0.01);
   CHECK(s.document.cage_pose == pose_before);
+  s.view.render.draw_cage = true;
+  save_window(*v, "compare_second_cage.png");
   reset_second_pose(s);
   CHECK(s.compare.second.pose == s.compare.second.mesh->V);
   std::filesystem::remove_all(dir);
