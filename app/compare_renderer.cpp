@@ -45,7 +45,8 @@ void CompareRenderer::sync(const AppState& s, int k) {
   const Eigen::MatrixXd& V = view_vertices(s, k, &revision);
   const Mesh* character = s.has_character() ? s.document.character.get() : nullptr;
   if (character != u.character || V.rows() != c.character_vertex_count()) {
-    if (character) c.set_character(V, character->F);
+    if (character)
+      c.set_character(V, character->F);
     else
       c.set_character(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3));
     u.character = character;
@@ -58,7 +59,8 @@ void CompareRenderer::sync(const AppState& s, int k) {
   const std::shared_ptr<const Mesh> cage = view_cage(s, k);
   const Eigen::MatrixXd& pose = view_cage_pose(s, k);
   if (cage.get() != u.cage || &pose != u.cage_source || pose.rows() != c.cage_vertex_count()) {
-    if (cage && pose.rows() == cage->vertex_count()) c.set_cage(pose, cage->F);
+    if (cage && pose.rows() == cage->vertex_count())
+      c.set_cage(pose, cage->F);
     else
       c.set_cage(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3));
     u.cage = cage.get();

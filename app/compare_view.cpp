@@ -28,17 +28,23 @@ CompareState::~CompareState() = default;
 
 const char* compare_layout_label(CompareLayout l) {
   switch (l) {
-    case CompareLayout::Two: return "Two side by side";
-    case CompareLayout::Four: return "Four";
-    default: return "Single";
+    case CompareLayout::Two:
+      return "Two side by side";
+    case CompareLayout::Four:
+      return "Four";
+    default:
+      return "Single";
   }
 }
 
 const char* compare_mode_label(CompareMode m) {
   switch (m) {
-    case CompareMode::Weights: return "Handle weights";
-    case CompareMode::SecondCage: return "Second cage";
-    default: return "Coordinate types";
+    case CompareMode::Weights:
+      return "Handle weights";
+    case CompareMode::SecondCage:
+      return "Second cage";
+    default:
+      return "Coordinate types";
   }
 }
 
@@ -51,7 +57,8 @@ const Eigen::MatrixXd& empty_matrix() {
   return empty;
 }
 
-std::shared_ptr<const Binding> find_binding(const AppState& s, const std::shared_ptr<const Mesh>& cage, CoordKind kind) {
+std::shared_ptr<const Binding> find_binding(const AppState& s, const std::shared_ptr<const Mesh>& cage,
+                                            CoordKind kind) {
   for (auto it = s.bindings.rbegin(); it != s.bindings.rend(); ++it)
     if (it->kind == kind && it->character == s.document.character && it->cage == cage) return it->binding;
   return nullptr;
@@ -89,13 +96,16 @@ bool follow_pose(PosedCharacter& posed, const Eigen::MatrixXd& pose) {
   for (Eigen::Index i = 0; i < pose.rows(); ++i)
     if (now.row(i) != pose.row(i)) moved.push_back(static_cast<int>(i));
   if (moved.empty()) return false;
-  if (moved.size() * 4 < static_cast<size_t>(pose.rows())) posed.move_handles(moved, pose);
+  if (moved.size() * 4 < static_cast<size_t>(pose.rows()))
+    posed.move_handles(moved, pose);
   else
     posed.set_pose(pose);
   return true;
 }
 
-std::uint64_t mix(std::uint64_t a, std::uint64_t b) { return a * 0x9E3779B97F4A7C15ull ^ (b + 0x7F4A7C15ull + (a << 6)); }
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+  return a * 0x9E3779B97F4A7C15ull ^ (b + 0x7F4A7C15ull + (a << 6));
+}
 
 /// The handle of the second cage under (x, y) in the active view, or -1.
 int pick_second_handle(const AppState& s, double x, double y) {
@@ -181,7 +191,8 @@ void update_metrics(AppState& s) {
   for (CoordKind kind : kCompareKinds) {
     const std::shared_ptr<const Binding> b = find_binding(s, s.document.cage, kind);
     if (!b) continue;
-    const bool known = std::any_of(c.metrics.begin(), c.metrics.end(), [&](const MetricsEntry& e) { return e.binding == b; });
+    const bool known =
+        std::any_of(c.metrics.begin(), c.metrics.end(), [&](const MetricsEntry& e) { return e.binding == b; });
     if (!known) {
       MetricsEntry e;
       e.binding = b;
@@ -258,7 +269,8 @@ void set_compare_layout(AppState& s, CompareLayout layout) {
 void set_compare_mode(AppState& s, CompareMode mode) {
   const CompareMode before = s.compare.mode;
   s.compare.mode = mode;
-  if (mode == CompareMode::Weights) s.view.render.show_weights = true;
+  if (mode == CompareMode::Weights)
+    s.view.render.show_weights = true;
   else if (before == CompareMode::Weights)
     s.view.render.show_weights = false;
   request_compare_bindings(s);
@@ -521,7 +533,8 @@ MetricsRow compute_metrics_row(const Mesh& character, const Mesh& cage, const Bi
   MetricsRow r;
   r.kind = binding.kind();
   r.bind_seconds = bind_seconds;
-  r.weight_bytes = static_cast<long long>(binding.W().size() + binding.Psi().size()) * static_cast<long long>(sizeof(double));
+  r.weight_bytes =
+      static_cast<long long>(binding.W().size() + binding.Psi().size()) * static_cast<long long>(sizeof(double));
   r.metrics = weight_metrics(character.V, character.F, cage.V, binding.W());
   r.rest_error = rest_error(character.V, binding.deform(cage.V));
   return r;
@@ -536,7 +549,8 @@ const MetricsRow* metrics_row(const AppState& s, CoordKind kind) {
 }
 
 bool metrics_pending(const AppState& s) {
-  return std::any_of(s.compare.metrics.begin(), s.compare.metrics.end(), [](const MetricsEntry& e) { return !e.ready; });
+  return std::any_of(s.compare.metrics.begin(), s.compare.metrics.end(),
+                     [](const MetricsEntry& e) { return !e.ready; });
 }
 
 void wait_for_metrics(AppState& s) {

@@ -44,8 +44,8 @@ constexpr int kMaxViews = 4;
 
 /// One view of the split canvas.
 struct CompareViewSlot {
-  CoordKind kind = CoordKind::MeanValue;  ///< views 2–4; view 1 shows Document::coords
-  render::Camera camera;                  ///< views 2–4 with unlinked cameras; view 1 uses ViewState::camera
+  CoordKind kind = CoordKind::MeanValue;    ///< views 2–4; view 1 shows Document::coords
+  render::Camera camera;                    ///< views 2–4 with unlinked cameras; view 1 uses ViewState::camera
   int x = 0, y = 0, width = 1, height = 1;  ///< framebuffer pixels, window top-left origin
 };
 
@@ -123,7 +123,7 @@ struct CompareState {
   std::uint64_t difference_inputs[2] = {0, 0};
   double difference_inputs_range = 0;
   std::uint64_t next_revision = std::uint64_t(1) << 32;  ///< pose revisions, apart from Revisions' counters
-  bool second_drag = false;  ///< a second-cage handle is being dragged
+  bool second_drag = false;                              ///< a second-cage handle is being dragged
   double second_last_x = 0, second_last_y = 0;
 
   // Metrics window

@@ -50,9 +50,10 @@ void mode_combo(AppState& s, float width) {
   const CompareMode m = choice_combo("##compare_mode", s.compare.mode, kModes, compare_mode_label, width);
   if (m != s.compare.mode) set_compare_mode(s, m);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Coordinate types: the same pose under each view's coordinates\n"
-                      "Handle weights: the selected handles' weights under each type\n"
-                      "Second cage: views 2-4 use a second cage with a pose of its own");
+    ImGui::SetTooltip(
+        "Coordinate types: the same pose under each view's coordinates\n"
+        "Handle weights: the selected handles' weights under each type\n"
+        "Second cage: views 2-4 use a second cage with a pose of its own");
 }
 
 /// Binding state of view k, as a short text ("" when bound).
@@ -187,14 +188,16 @@ void draw_compare_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   if (!c.link_cameras) {
     const CompareViewSlot& a = c.views[static_cast<size_t>(c.active_view)];
-    dl->AddRect(ImVec2(a.x * to_ui + 1, a.y * to_ui + 1), ImVec2((a.x + a.width) * to_ui - 1, (a.y + a.height) * to_ui - 1),
-                IM_COL32(255, 190, 90, 200), 0.0f, 0, 2.0f);
+    dl->AddRect(ImVec2(a.x * to_ui + 1, a.y * to_ui + 1),
+                ImVec2((a.x + a.width) * to_ui - 1, (a.y + a.height) * to_ui - 1), IM_COL32(255, 190, 90, 200), 0.0f, 0,
+                2.0f);
   }
   // Captions: above the hint line for views on the bottom row.
   const ImGuiStyle& style = ImGui::GetStyle();
   const std::string hint_text = mode_hint(s, effective);  // as tall as draw_canvas_overlay's hint line
-  const float hint = ImGui::CalcTextSize(hint_text.c_str(), nullptr, false, hi.x - lo.x - 2.0f * style.WindowPadding.x).y +
-                     2.0f * style.FramePadding.y;
+  const float hint =
+      ImGui::CalcTextSize(hint_text.c_str(), nullptr, false, hi.x - lo.x - 2.0f * style.WindowPadding.x).y +
+      2.0f * style.FramePadding.y;
   for (int k = 0; k < view_count(c.layout); ++k) {
     const CompareViewSlot& v = c.views[static_cast<size_t>(k)];
     const bool bottom = (v.y + v.height) * to_ui >= hi.y - 2.0f;

@@ -13,7 +13,8 @@ namespace {
 
 std::string bytes_text(long long b) {
   char t[32];
-  if (b >= (1ll << 30)) std::snprintf(t, sizeof t, "%.2f GB", double(b) / double(1ll << 30));
+  if (b >= (1ll << 30))
+    std::snprintf(t, sizeof t, "%.2f GB", double(b) / double(1ll << 30));
   else
     std::snprintf(t, sizeof t, "%.1f MB", double(b) / double(1 << 20));
   return t;
@@ -103,7 +104,8 @@ void draw_metrics_window(AppState& s) {
         cell("%.4g", m.smoothness_dirichlet);
         cell("%.3g", r->rest_error);
         ImGui::TableNextColumn();
-        if (r->bind_seconds > 0) ImGui::Text("%.2f s", r->bind_seconds);
+        if (r->bind_seconds > 0)
+          ImGui::Text("%.2f s", r->bind_seconds);
         else
           ImGui::TextDisabled("from file");
         ImGui::TableNextColumn();

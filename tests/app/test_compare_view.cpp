@@ -9,11 +9,11 @@
 
 #include "app/panels/panels.h"
 #include "app/viewer.h"
-#include "viewer_test_util.h"
 #include "cagelab/io/write_mesh.h"
 #include "cagelab/metrics.h"
 #include "render/canvas.h"
 #include "render/gl_context.h"
+#include "viewer_test_util.h"
 
 using namespace cagelab;
 using namespace cagelab::app;
@@ -243,7 +243,8 @@ TEST_CASE("the Metrics window's numbers are the core metrics of each binding", "
         deformation_difference(cached_binding(s, r.kind)->deform(s.document.cage_pose), V_mvc, diag);
     CHECK(r.difference.max == Approx(d.max).margin(1e-5));
     CHECK(r.difference.rms == Approx(d.rms).margin(1e-5));
-    if (r.kind == CoordKind::MeanValue) CHECK(r.difference.max < 1e-5);
+    if (r.kind == CoordKind::MeanValue)
+      CHECK(r.difference.max < 1e-5);
     else
       CHECK(r.difference.max > 1e-3);
   }

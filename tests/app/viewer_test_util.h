@@ -26,11 +26,11 @@ inline std::unique_ptr<cagelab::app::Viewer> open_default_viewer(std::string& er
 
 /// Opens the default viewer as `v`, or skips the rest of the test case (with the reason) when no
 /// window can open.
-#define CAGELAB_REQUIRE_VIEWER(v)                                        \
-  std::string viewer_error_;                                             \
+#define CAGELAB_REQUIRE_VIEWER(v)                                                             \
+  std::string viewer_error_;                                                                  \
   std::unique_ptr<cagelab::app::Viewer> v = cagelab_test::open_default_viewer(viewer_error_); \
-  if (!v) {                                                              \
-    WARN("skipped: " << viewer_error_);                                  \
-    SUCCEED();                                                           \
-    return;                                                              \
+  if (!v) {                                                                                   \
+    WARN("skipped: " << viewer_error_);                                                       \
+    SUCCEED();                                                                                \
+    return;                                                                                   \
   }
