@@ -19,6 +19,7 @@
 
 #include "app/animation_state.h"
 #include "app/fbx_importer_state.h"
+#include "app/compare_view.h"
 #include "app/file_browser.h"
 #include "app/weights_worker.h"
 #include "cagelab/cage_check.h"
@@ -54,6 +55,7 @@ struct CachedBinding {
   CoordKind kind = CoordKind::None;
   std::shared_ptr<const Binding> binding;
   std::string origin;  ///< "computed in 1.2 s" or the weights file it came from
+  double seconds = 0.0;  ///< bind time (0 for weights read from a file)
 };
 
 /// Derived from the document and the binding cache by refresh_scene().
@@ -141,6 +143,7 @@ struct SessionState {
   double dirty_since = -1.0;  ///< clock seconds of the first unsaved change after a save or autosave
   std::uint64_t autosaved_revision = 0;
   std::string recovery_path;  ///< an autosave left by a session that did not close cleanly, offered at start
+  OpenSecondCage,  ///< the comparison view's second cage
 };
 
 /// A mouse drag on the canvas, latched at the press.
@@ -224,6 +227,7 @@ struct AppState {
   std::uint64_t document_revision = 0;  ///< bumped by every apply() and keyframe edit
   AnimationState animation;           ///< keyframes, playhead, exports (animation_state.h)
   SessionState session;               ///< session file, autosave, recovery (session.h)
+  CompareState compare;               ///< split views and the Metrics window (compare_view.h)
 
   AppState() = default;
   AppState(const AppState&) = delete;

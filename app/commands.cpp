@@ -473,14 +473,20 @@ void open_file(AppState& s, const std::string& path) {
   s.ui.pending_drop = path;
 }
 
-bool load_character(AppState& s, const std::string& path) {
+std::shared_ptr<const Mesh> read_mesh_file(AppState& s, const std::string& path) {
   auto m = std::make_shared<Mesh>();
   const Status st = read_mesh(path, *m);
   if (!st) {
     report_error(s, st.message);
-    return false;
+    return nullptr;
   }
   for (const auto& w : st.warnings) report(s, MessageLevel::Warning, path + ": " + w);
+  return m;
+}
+
+bool load_character(AppState& s, const std::string& path) {
+  const std::shared_ptr<const Mesh> m = read_mesh_file(s, path);
+  if (!m) return false;
   if (!apply(s, ReplaceCharacter{m, path})) {
     report_error(s, path + ": the mesh is empty");
     return false;
@@ -494,13 +500,8 @@ bool load_character(AppState& s, const std::string& path) {
 }
 
 bool load_cage(AppState& s, const std::string& path) {
-  auto m = std::make_shared<Mesh>();
-  const Status st = read_mesh(path, *m);
-  if (!st) {
-    report_error(s, st.message);
-    return false;
-  }
-  for (const auto& w : st.warnings) report(s, MessageLevel::Warning, path + ": " + w);
+  const std::shared_ptr<const Mesh> m = read_mesh_file(s, path);
+  if (!m) return false;
   if (!apply(s, ReplaceCage{m, path})) {
     report_error(s, path + ": the mesh is empty");
     return false;
@@ -729,7 +730,10 @@ bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds) {
   return true;
 }
 
-void cancel_compute_weights(AppState& s) { s.ui.worker.cancel(); }
+void cancel_compute_weights(AppState& s) {
+  s.ui.worker.cancel();
+  s.compare.bind_requested = false;  // and the comparison view does not start the next one
+}
 
 bool poll_weights(AppState& s) {
   bool changed = false;
@@ -745,7 +749,7 @@ bool poll_weights(AppState& s) {
     origin.precision(2);
     origin << std::fixed << "computed in " << r.seconds << " s";
     auto& cache = s.bindings;
-    cache.push_back({r.character, r.cage, r.kind, r.binding, origin.str()});
+    cache.push_back({r.character, r.cage, r.kind, r.binding, origin.str(), r.seconds});
     // Keep the cache small, but never drop what the document uses now.
     while (cache.size() > kMaxCachedBindings) {
       auto victim = std::find_if(cache.begin(), cache.end(), [&](const CachedBinding& e) {

@@ -18,6 +18,8 @@ class Canvas;
 
 namespace cagelab::app {
 
+class CompareRenderer;
+
 struct ViewerOptions {
   std::string character_path;  ///< with cage_path: opened at start (bound in the background)
   std::string cage_path;
@@ -93,11 +95,13 @@ class Viewer {
   /// Runs one part of a frame; an exception becomes an error message and the document is kept.
   template <typename F>
   void guarded(const char* what, F&& f);
+  CompareRenderer& compare_renderer();
 
   ViewerOptions options_;
   GLFWwindow* window_ = nullptr;
   std::unique_ptr<AppState> state_;
   std::unique_ptr<render::Canvas> canvas_;
+  std::unique_ptr<CompareRenderer> compare_renderer_;  ///< views 2-4 of the comparison view
   std::string config_folder_;
   std::string ini_path_;
   std::vector<std::string> dropped_;
