@@ -117,6 +117,7 @@ enum class FileAction {
   SaveAnimation,
   OpenSession,
   SaveSession,  ///< Save session as...
+  OpenSecondCage,  ///< the comparison view's second cage
 };
 
 /// Something that would replace or close the document, waiting for Save / Don't save / Cancel.
@@ -143,7 +144,6 @@ struct SessionState {
   double dirty_since = -1.0;  ///< clock seconds of the first unsaved change after a save or autosave
   std::uint64_t autosaved_revision = 0;
   std::string recovery_path;  ///< an autosave left by a session that did not close cleanly, offered at start
-  OpenSecondCage,  ///< the comparison view's second cage
 };
 
 /// A mouse drag on the canvas, latched at the press.

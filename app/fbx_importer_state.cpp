@@ -107,9 +107,11 @@ bool can_import_picks(const FbxImporterState& f, std::string* why) {
   return true;
 }
 
-std::string scene_entry_path(const SceneFile& scene, long entry) {
-  const std::string& name = scene.meshes[static_cast<size_t>(entry)].node_name;
-  return scene.path + "#" + (name.empty() ? "mesh" + std::to_string(entry) : name);
+std::string scene_entry_path(const SceneFile& scene, long entry, const char* role) {
+  long by_name_character = -1, by_name_cage = -1;
+  const bool named = pick_scene_meshes(scene, SceneChoice{}, by_name_character, by_name_cage).ok;
+  const long by_name = std::string(role) == "Cage" ? by_name_cage : by_name_character;
+  return scene.path + "#" + (named && by_name == entry ? std::string(role) : std::to_string(entry));
 }
 
 bool import_picked_meshes(AppState& s) {
@@ -123,8 +125,8 @@ bool import_picked_meshes(AppState& s) {
   // Copies: the user may import other picks of the same scene later.
   auto character = std::make_shared<const Mesh>(scene.geometry[static_cast<size_t>(f.character)]);
   auto cage = std::make_shared<const Mesh>(scene.geometry[static_cast<size_t>(f.cage)]);
-  return open_character_and_cage(s, std::move(character), scene_entry_path(scene, f.character), std::move(cage),
-                                 scene_entry_path(scene, f.cage), scene.path);
+  return open_character_and_cage(s, std::move(character), scene_entry_path(scene, f.character, "Character"),
+                                 std::move(cage), scene_entry_path(scene, f.cage, "Cage"), scene.path);
 }
 
 }  // namespace cagelab::app

@@ -60,7 +60,8 @@ bool can_import_picks(const FbxImporterState& f, std::string* why = nullptr);
 /// character and a cage file together). False, changing nothing, with a message when the picks are
 /// missing, out of range or the same mesh.
 bool import_picked_meshes(AppState& s);
-/// "walk.fbx#Character": the document path of a scene entry (the node name, else its index).
-std::string scene_entry_path(const SceneFile& scene, long entry);
+/// The document path of a scene entry: "walk.fbx#Character" (or "#Cage") when `entry` is the mesh
+/// the name rules pick for `role`, else "walk.fbx#N" with N its index, as sessions store picks.
+std::string scene_entry_path(const SceneFile& scene, long entry, const char* role);
 
 }  // namespace cagelab::app

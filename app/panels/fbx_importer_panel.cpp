@@ -6,6 +6,7 @@
 #include "app/commands.h"
 #include "app/fbx_importer_state.h"
 #include "app/panels/panels.h"
+#include "app/session.h"
 
 namespace cagelab::app {
 
@@ -102,8 +103,8 @@ void draw_fbx_importer_panel(AppState& s) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.scene->path.c_str());
   std::string why;
   const bool ok = can_import_picks(f, &why);
-  const bool in_document = ok && s.document.character_path == scene_entry_path(*f.scene, f.character) &&
-                           s.document.cage_path == scene_entry_path(*f.scene, f.cage);
+  const bool in_document = ok && s.document.character_path == scene_entry_path(*f.scene, f.character, "Character") &&
+                           s.document.cage_path == scene_entry_path(*f.scene, f.cage, "Cage");
   if (in_document) {
     ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "In the document (Import again to reload)");
   } else if (f.names_decide) {

@@ -83,8 +83,8 @@ TEST_CASE("a scene with nodes named Character and Cage imports at once, as one u
   require_same_vertices(*s.document.character, fx.character);
   require_same_vertices(*s.document.cage, fx.cage);
   CHECK(s.document.cage_pose == s.document.cage->V);
-  CHECK(s.document.character_path == path + "#character");
-  CHECK(s.document.cage_path == path + "#CAGE");
+  CHECK(s.document.character_path == path + "#Character");  // picked by the name rules
+  CHECK(s.document.cage_path == path + "#Cage");
   CHECK(s.dirty);
   CHECK(s.undo_stack.size() == undo_before + 1);
   CHECK(s.ui.recent_files.front() == std::filesystem::absolute(path).lexically_normal().string());
@@ -134,7 +134,7 @@ TEST_CASE("meshes the names do not decide wait for a pick, then import", "[app][
   REQUIRE(import_picked_meshes(s));
   require_same_vertices(*s.document.character, fx.character);
   require_same_vertices(*s.document.cage, fx.cage);
-  CHECK(s.document.cage_path == path + "#Shell");
+  CHECK(s.document.cage_path == path + "#1");  // picked by hand: its index
   CHECK(s.dirty);
   CHECK(s.undo_stack.size() == undo_before + 1);
 
@@ -159,8 +159,8 @@ TEST_CASE("meshes the names do not decide wait for a pick, then import", "[app][
   REQUIRE(import_picked_meshes(s));
   require_same_vertices(*s.document.character, fx.character);
   require_same_vertices(*s.document.cage, fx.cage);
-  CHECK(s.document.character_path == anonymous + "#mesh0");
-  CHECK(s.document.cage_path == anonymous + "#mesh1");
+  CHECK(s.document.character_path == anonymous + "#0");
+  CHECK(s.document.cage_path == anonymous + "#1");
 }
 
 TEST_CASE("a file that cannot be read leaves the document and the mesh list unchanged", "[app][io]") {

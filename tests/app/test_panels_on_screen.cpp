@@ -78,7 +78,7 @@ TEST_CASE("the FBX importer lists a scene's meshes for a pick and imports them",
   REQUIRE(import_picked_meshes(s));
   bind(*v);
   frames_and_screenshot(*v, "fbx_importer_imported");
-  CHECK(s.document.cage_path == path + "#Shell");
+  CHECK(s.document.cage_path == path + "#1");  // picked by hand: its index
   std::filesystem::remove_all(dir);
 }
 

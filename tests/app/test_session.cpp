@@ -217,7 +217,7 @@ TEST_CASE("session: a scene file with its picks round-trips", "[app][io]") {
   s.ui.auto_bind = false;
   s.ui.canvas_width = 800;
   s.ui.canvas_height = 600;
-  run_file_action(s, FileAction::OpenScene, dir + "/pair.glb");
+  REQUIRE(read_scene_for_import(s, dir + "/pair.glb"));
   REQUIRE(s.has_character());
   REQUIRE(save_session(s, dir + "/pair.cagelab"));
   CHECK_THAT(slurp(dir + "/pair.cagelab"), Catch::Contains("\"scene\""));
