@@ -16,6 +16,8 @@ else
 fi
 # The readers under libFuzzer (clang), briefly; `tests/fuzz/run.sh 3600` for a long campaign.
 tests/fuzz/run.sh 10
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAGELAB_SANITIZE=ON -DCAGELAB_BUILD_APP=OFF >/dev/null
+# -O1 -g1: quick to build, still line numbers in every report.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCAGELAB_SANITIZE=ON -DCAGELAB_BUILD_APP=OFF >/dev/null
 cmake --build build-asan --parallel "$jobs" --target cagelab_core_tests
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure

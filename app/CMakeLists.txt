@@ -6,6 +6,8 @@ target_include_directories(cagelab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cagelab_app PUBLIC cagelab_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(cagelab_app PUBLIC CAGELAB_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets"
                                               CAGELAB_VERSION="${PROJECT_VERSION}")
+# The heavy headers most of its files include, parsed once.
+target_precompile_headers(cagelab_app PRIVATE <Eigen/Dense> <nlohmann/json.hpp> <memory> <string> <vector>)
 
 add_executable(cagelab main.cpp)
 target_link_libraries(cagelab PRIVATE cagelab_app)

@@ -1,5 +1,7 @@
 #include "app/scene_input.h"
 
+#include <CLI/CLI.hpp>
+
 #include "app/scene_import.h"
 #include "cagelab/io/read_mesh.h"
 

@@ -1,10 +1,13 @@
 #pragma once
 // The character + cage pair every command loads: `--mesh M --cage C` (or `--fbx F`).
-#include <CLI/CLI.hpp>
 #include <string>
 
 #include "cagelab/mesh.h"
 #include "cagelab/status.h"
+
+namespace CLI {
+class App;  // CLI11 (included where the options are added: it is a heavy header)
+}
 
 namespace cagelab::app {
 
