@@ -14,8 +14,8 @@ if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then
 else
   ctest --test-dir build --output-on-failure
 fi
-# The readers under libFuzzer (clang), briefly; `tests/fuzz/run.sh 3600` for a long campaign.
-tests/fuzz/run.sh 10
+# The readers under libFuzzer (clang), 20 s each; `tests/fuzz/run.sh 3600` for a long campaign.
+tests/fuzz/run.sh 20
 # -O1 -g1: quick to build, still line numbers in every report.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCAGELAB_SANITIZE=ON -DCAGELAB_BUILD_APP=OFF >/dev/null

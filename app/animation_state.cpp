@@ -8,6 +8,7 @@
 
 #include "app/app_state.h"
 #include "app/commands.h"
+#include "app/gltf_export.h"
 #include "app/video_export.h"
 #include "cagelab/animation_io.h"
 #include "render/canvas.h"
@@ -15,7 +16,7 @@
 namespace cagelab::app {
 
 struct AnimationJob {
-  enum class Kind { Export, Record } kind = Kind::Export;
+  enum class Kind { Export, Gltf, Record } kind = Kind::Export;
   std::atomic<double> progress{0.0};
   std::atomic<bool> cancel{false};
   std::atomic<bool> done{false};
@@ -286,6 +287,8 @@ double animation_job_progress(const AppState& s, std::string* label) {
   if (label) {
     if (j->kind == AnimationJob::Kind::Export)
       *label = "exporting frames";
+    else if (j->kind == AnimationJob::Kind::Gltf)
+      *label = "exporting glTF";
     else
       *label = "recording frame " + std::to_string(j->frame) + "/" + std::to_string(j->frames);
   }
@@ -296,14 +299,23 @@ void cancel_animation_job(AppState& s) {
   if (s.animation.job) s.animation.job->cancel = true;
 }
 
-bool start_export_frames(AppState& s) {
-  AnimationState& a = s.animation;
-  if (a.job) return false;
+namespace {
+
+/// No job running, keyframes for this cage: else false (with a message for a missing track).
+bool can_start_export(AppState& s) {
+  if (s.animation.job) return false;
   if (animation_track(s).empty() || !s.has_cage()) {
     report_error(s, "no keyframes to export");
     return false;
   }
-  if (!track_matches_cage(s)) return false;
+  return track_matches_cage(s);
+}
+
+}  // namespace
+
+bool start_export_frames(AppState& s) {
+  AnimationState& a = s.animation;
+  if (!can_start_export(s)) return false;
   FrameExportOptions opt = a.export_options;
   if (opt.character && !s.scene.binding) {
     report_error(s, "exporting the character needs weights: compute them first, or export the cage only");
@@ -330,6 +342,39 @@ bool start_export_frames(AppState& s) {
       std::lock_guard<std::mutex> lock(j->mutex);
       j->result = st;
       j->files = static_cast<long>(written.size());
+    }
+    j->done = true;
+  });
+  a.job = std::move(job);
+  return true;
+}
+
+bool start_export_gltf(AppState& s) {
+  AnimationState& a = s.animation;
+  if (!can_start_export(s)) return false;
+  if (!s.has_character() || !s.scene.binding) {
+    report_error(s, "exporting glTF needs the character bound: compute the weights first");
+    return false;
+  }
+  GltfExportOptions opt;
+  opt.fps = a.gltf_every_frame ? a.gltf_fps : 0.0;
+  opt.with_cage = a.gltf_with_cage;
+  const std::string path = a.gltf_path;
+  auto job = std::make_shared<AnimationJob>();
+  job->kind = AnimationJob::Kind::Gltf;
+  job->target = path;
+  std::shared_ptr<const KeyframeTrack> track = s.document.track;
+  auto character = s.document.character;
+  auto binding = s.scene.binding;
+  AnimationJob* j = job.get();
+  job->worker = std::thread([j, track, character, binding, opt, path] {
+    const Status st = export_animation_gltf(*character, *binding, *track, opt, path, [j](double f) {
+      j->progress = f;
+      return !j->cancel.load();
+    });
+    {
+      std::lock_guard<std::mutex> lock(j->mutex);
+      j->result = st;
     }
     j->done = true;
   });
@@ -445,6 +490,13 @@ void step_animation_job(AppState& s) {
     std::lock_guard<std::mutex> lock(j.mutex);
     st = j.result;
     files = j.files;
+  }
+  if (j.kind == AnimationJob::Kind::Gltf) {
+    const std::string target = j.target;
+    if (j.cancel) finish_job(s, Status::success(), "glTF export cancelled; " + target + " is unchanged");
+    else
+      finish_job(s, st, "exported the animation to " + target);
+    return;
   }
   const std::string folder = s.animation.export_options.directory;
   if (j.cancel) {

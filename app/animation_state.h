@@ -32,6 +32,11 @@ struct AnimationState {
 
   // Export frames (meshes)
   FrameExportOptions export_options;
+  // Export glTF (morph targets, see gltf_export.h)
+  bool gltf_every_frame = false;  ///< frames at gltf_fps instead of one sample per keyframe
+  double gltf_fps = 30.0;
+  bool gltf_with_cage = false;
+  std::string gltf_path = "animation.glb";
   // Record (images)
   double record_fps = 30.0;
   bool record_video = false;  ///< MP4 through ffmpeg instead of a PNG sequence
@@ -80,6 +85,9 @@ bool save_animation(AppState& s, const std::string& path);
 
 /// Starts writing the meshes of the animation on a worker thread (options from s.animation).
 bool start_export_frames(AppState& s);
+/// Starts writing the animation as glTF morph targets (gltf_export.h) to s.animation.gltf_path on a
+/// worker thread: one sample per keyframe, or frames at gltf_fps; the cage too with gltf_with_cage.
+bool start_export_gltf(AppState& s);
 /// Starts recording the animation at s.animation.record_fps and the canvas size (rounded down to
 /// even for a video); step_animation_job() renders one frame per call.
 bool start_recording(AppState& s);

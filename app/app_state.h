@@ -167,6 +167,7 @@ struct UiState {
   Mode mode = Mode::Camera;  ///< chosen with C / S / R / D or the Tools buttons
   bool cage_locked = false;
   std::vector<std::uint8_t> selected;  ///< one flag per cage vertex
+  int harmonic_grid = 64;              ///< grid of harmonic coordinates (cells on the longest side)
 
   // Panels and windows
   bool show_left_column = true;

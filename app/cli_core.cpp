@@ -111,7 +111,8 @@ struct BindArgs {
 Status bind_scene(const BindArgs& a, const Mesh& character, const Mesh& cage, Binding& b) {
   Status s;
   const CageReport report = check_cage(cage);
-  if (!report.closed) s.warnings.push_back(a.scene.cage + ": the cage is not closed; coordinates may be wrong");
+  const std::string cage_name = a.scene.fbx.empty() ? a.scene.cage : a.scene.fbx + " (its cage)";
+  if (!report.closed) s.warnings.push_back(cage_name + ": the cage is not closed; coordinates may be wrong");
   if (!a.weights.empty()) {
     WeightsFile wf;
     const CoordKind vertex_kind = a.coords.empty() ? CoordKind::MeanValue : require_kind(a.coords);

@@ -12,6 +12,7 @@
 #include "app/scene_import.h"
 #include "app/session.h"
 #include "cagelab/binding.h"
+#include "cagelab/coords/harmonic.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
 #include "cagelab/weights_io.h"
@@ -725,9 +726,20 @@ bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds) {
   job.character = s.document.character;
   job.cage = s.document.cage;
   job.kinds = kinds;
+  job.harmonic_grid = s.ui.harmonic_grid;
   if (!s.ui.worker.start(std::move(job))) return false;
   s.ui.worker_kinds = kinds;
   return true;
+}
+
+void set_harmonic_grid(AppState& s, int grid) {
+  grid = std::clamp(grid, harmonic_grid_min, harmonic_grid_max);
+  if (grid == s.ui.harmonic_grid || s.ui.worker.busy()) return;
+  s.ui.harmonic_grid = grid;
+  s.bindings.erase(std::remove_if(s.bindings.begin(), s.bindings.end(),
+                                  [](const CachedBinding& b) { return b.kind == CoordKind::Harmonic; }),
+                   s.bindings.end());
+  if (s.document.coords == CoordKind::Harmonic) start_compute_weights(s, {CoordKind::Harmonic});
 }
 
 void cancel_compute_weights(AppState& s) {

@@ -145,6 +145,9 @@ void open_file(AppState& s, const std::string& path);
 
 // ---- Weights ----
 
+/// Changes the harmonic coordinates' grid: forgets harmonic weights computed on another grid and,
+/// when harmonic coordinates are shown, computes them again in the background.
+void set_harmonic_grid(AppState& s, int grid);
 /// Computes the given kinds in the background for the current character and cage (kinds already
 /// cached are skipped). False when there is nothing to bind, a job already runs, or all are cached.
 bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds);

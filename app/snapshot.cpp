@@ -53,7 +53,8 @@ int run_snapshot(const SnapshotOptions& o) {
   int width = 0, height = 0;
   if (!parse_size(o.size, width, height)) return fail("--size: '" + o.size + "' is not WxH (e.g. 1280x960)");
   CoordKind kind = CoordKind::MeanValue;
-  if (!parse_coord_kind(o.coords, kind)) return fail("--coords: '" + o.coords + "' (expected mvc, green or none)");
+  if (!parse_coord_kind(o.coords, kind))
+    return fail("--coords: '" + o.coords + "' (expected mvc, green, harmonic or none)");
   render::Shading shading = render::Shading::Smooth;
   if (o.shading == "none") shading = render::Shading::None;
   else if (o.shading == "flat")
@@ -65,6 +66,7 @@ int run_snapshot(const SnapshotOptions& o) {
   AppState s;
   s.ui.auto_bind = false;
   s.document.coords = kind;
+  s.ui.harmonic_grid = o.grid;
   auto character = std::make_shared<Mesh>();
   auto cage = std::make_shared<Mesh>();
   const Status st = load_scene(o.scene, *character, *cage);

@@ -11,7 +11,8 @@ namespace cagelab::app {
 struct SnapshotOptions {
   SceneInput scene;
   std::string pose;            ///< posed cage file (same vertex count as the cage)
-  std::string coords = "mvc";  ///< mvc | green | none
+  std::string coords = "mvc";  ///< mvc | green | harmonic | none
+  int grid = 64;               ///< harmonic coordinates' grid (cells on the longest side)
   std::string weights;         ///< weights file instead of computing
   std::string camera;          ///< camera JSON
   std::string show_weights;    ///< "i,j,k": weight view of the summed weights of these handles

@@ -166,6 +166,7 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
   s.view.camera.rotation = render::default_camera_rotation();
   // The scene: read now, bind in the background (progress in the Cage panel and on the canvas).
   s.document.coords = options.coords;
+  s.ui.harmonic_grid = options.harmonic_grid;
   const bool auto_bind = s.ui.auto_bind;
   s.ui.auto_bind = false;
   bool loaded = false;

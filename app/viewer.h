@@ -26,6 +26,7 @@ struct ViewerOptions {
   std::string scene_path;  ///< a scene file (FBX, glTF) instead of the two
   std::string session_path;  ///< a session file (.cagelab) instead of all of the above
   CoordKind coords = CoordKind::MeanValue;
+  int harmonic_grid = 64;  ///< with coords Harmonic
   std::string weights_path;  ///< weights file instead of computing
   std::string camera_path;   ///< camera file instead of framing the scene
   std::string pose_path;     ///< posed cage file: the starting pose

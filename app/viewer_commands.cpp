@@ -15,6 +15,7 @@ struct ViewerCli {
   SceneInput scene;
   std::string session;  ///< a .cagelab file instead of the scene options
   std::string coords = "mvc";
+  int grid = 64;  ///< harmonic coordinates' grid
   std::string weights;
   std::string camera;
   std::string pose;
@@ -61,10 +62,11 @@ int start_viewer(const ViewerCli& o, bool default_scene) {
     v.character_path = o.scene.mesh;
     v.cage_path = o.scene.cage;
   }
-  if (!parse_coord_kind(o.coords, v.coords) || v.coords == CoordKind::Harmonic) {
-    std::cerr << "cagelab: --coords: '" << o.coords << "' (expected mvc, green or none)\n";
+  if (!parse_coord_kind(o.coords, v.coords)) {
+    std::cerr << "cagelab: --coords: '" << o.coords << "' (expected mvc, green, harmonic or none)\n";
     return 2;
   }
+  v.harmonic_grid = o.grid;
   if (!parse_size(o.size, v.width, v.height)) {
     std::cerr << "cagelab: --window-size: '" << o.size << "' is not WxH\n";
     return 2;
@@ -98,7 +100,9 @@ void add_viewer_commands(CLI::App& cli, CommandRunner& run) {
   CLI::App* v = cli.add_subcommand("view", "Open the viewer on a session, or on a character and its cage");
   v->add_option("session", view->session, "A session file (.cagelab) saved by the viewer");
   add_scene_options(v, view->scene);
-  v->add_option("--coords", view->coords, "Coordinates to bind with: mvc (default), green or none");
+  v->add_option("--coords", view->coords, "Coordinates to bind with: mvc (default), green, harmonic or none");
+  v->add_option("--grid", view->grid, "Cells on the longest side of the harmonic coordinates' grid (32-128, default 64)")
+      ->check(CLI::Range(32, 128));
   v->add_option("--weights", view->weights, "Weights file to use instead of computing them");
   v->add_option("--camera", view->camera, "Camera file (JSON) to start from");
   v->add_option("--pose", view->pose, "Posed cage (same vertex count as the cage) to start from");
@@ -109,7 +113,9 @@ void add_viewer_commands(CLI::App& cli, CommandRunner& run) {
   CLI::App* s = cli.add_subcommand("snapshot", "Render a posed character to a PNG, offscreen");
   add_scene_options(s, snap->scene);
   s->add_option("--pose", snap->pose, "Posed cage (same vertex count as the cage)");
-  s->add_option("--coords", snap->coords, "mvc (default), green or none");
+  s->add_option("--coords", snap->coords, "mvc (default), green, harmonic or none");
+  s->add_option("--grid", snap->grid, "Cells on the longest side of the harmonic coordinates' grid (32-128, default 64)")
+      ->check(CLI::Range(32, 128));
   s->add_option("--weights", snap->weights, "Weights file to use instead of computing them");
   s->add_option("--camera", snap->camera, "Camera file (JSON); default: frame the character");
   s->add_option("--show-weights", snap->show_weights, "Weight view of these handles' summed weights, e.g. 3,7,12");

@@ -41,6 +41,7 @@ bool WeightsWorker::start(BindJob job) {
         try {
           BindOptions options;
           options.threads = job.threads;
+          options.harmonic_grid = job.harmonic_grid;
           if (kind == CoordKind::Harmonic) {
             // bind() leaves harmonic coordinates out; they come as plain weights.
             Eigen::MatrixXd W;

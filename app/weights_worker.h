@@ -23,6 +23,7 @@ struct BindJob {
   std::shared_ptr<const Mesh> cage;
   std::vector<CoordKind> kinds;  ///< computed in this order
   int threads = 0;               ///< worker threads of bind(); 0 = all hardware threads
+  int harmonic_grid = 64;        ///< cells on the longest side of the harmonic coordinates' grid
 };
 
 struct BindResult {

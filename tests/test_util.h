@@ -1,5 +1,8 @@
 #pragma once
 // Helpers shared by the tests: where the datasets are, and how to skip without them.
+#include <sched.h>
+#include <sys/mount.h>
+
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -31,6 +34,30 @@ inline std::vector<std::string> listing(const std::filesystem::path& folder) {
   std::sort(names.begin(), names.end());
   return names;
 }
+
+/// A tmpfs of `size` (e.g. "64k") mounted over `folder` in a private mount namespace of this process
+/// (invisible outside it), unmounted again on destruction. ok() is false, and nothing is mounted,
+/// without the privileges for it (ordinary users, most CI runners): the caller skips.
+class PrivateTmpfs {
+ public:
+  PrivateTmpfs(const std::string& folder, const char* size) : folder_(folder) {
+    const std::string options = std::string("size=") + size;
+    ok_ = ::unshare(CLONE_NEWNS) == 0 && ::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) == 0 &&
+          ::mount("tmpfs", folder.c_str(), "tmpfs", 0, options.c_str()) == 0;
+  }
+  ~PrivateTmpfs() {
+    if (ok_) ::umount2(folder_.c_str(), MNT_DETACH);
+  }
+  PrivateTmpfs(const PrivateTmpfs&) = delete;
+  PrivateTmpfs& operator=(const PrivateTmpfs&) = delete;
+  bool ok() const { return ok_; }
+  /// Makes it read-only.
+  bool remount_read_only() { return ::mount(nullptr, folder_.c_str(), nullptr, MS_REMOUNT | MS_RDONLY, nullptr) == 0; }
+
+ private:
+  std::string folder_;
+  bool ok_ = false;
+};
 
 }  // namespace cagelab_test
 

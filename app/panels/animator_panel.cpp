@@ -243,6 +243,27 @@ void draw_exports(AppState& s) {
     ImGui::EndDisabled();
     ImGui::TreePop();
   }
+  if (ImGui::TreeNode("Export glTF")) {
+    // Morph targets with an animation of their weights: plays in Blender, three.js, any glTF viewer.
+    int every = a.gltf_every_frame ? 1 : 0;
+    ImGui::RadioButton("Keyframes##gltf", &every, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("Every frame##gltf", &every, 1);
+    a.gltf_every_frame = every == 1;
+    if (a.gltf_every_frame) {
+      ImGui::SetNextItemWidth(100);
+      ImGui::InputDouble("fps##gltf", &a.gltf_fps, 1, 5, "%.2f");
+      if (!(a.gltf_fps > 0)) a.gltf_fps = 1;
+    }
+    ImGui::Checkbox("With the cage##gltf", &a.gltf_with_cage);
+    input_path("File (.glb, .gltf)##gltf", a.gltf_path);
+    ImGui::BeginDisabled(animation_track(s).empty() || !s.scene.binding);
+    if (ImGui::Button("Export glTF", ImVec2(-1, 0))) start_export_gltf(s);
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("The character (and cage) as morph targets sampled at the keyframes or at every frame");
+    ImGui::TreePop();
+  }
   if (ImGui::TreeNode("Record video")) {
     int kind = a.record_video ? 1 : 0;
     ImGui::RadioButton("PNG sequence", &kind, 0);

@@ -51,7 +51,7 @@ void draw_cage_panel(AppState& s) {
 
   ImGui::Separator();
   ImGui::TextUnformatted("Coordinates");
-  const CoordKind kinds[] = {CoordKind::None, CoordKind::MeanValue, CoordKind::Green};
+  const CoordKind kinds[] = {CoordKind::None, CoordKind::MeanValue, CoordKind::Green, CoordKind::Harmonic};
   for (CoordKind k : kinds) {
     const bool ready = k == CoordKind::None || cached_binding(s, k) != nullptr;
     std::string label = coord_kind_label(k);
@@ -59,6 +59,16 @@ void draw_cage_panel(AppState& s) {
     if (ImGui::RadioButton(label.c_str(), s.document.coords == k)) apply(s, SetCoords{k});
     if (ready && k != CoordKind::None && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", binding_origin(s, k).c_str());
   }
+  // Harmonic coordinates are solved on a grid: a finer one is more exact and slower.
+  int grid = s.ui.harmonic_grid;
+  ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8.0f);
+  ImGui::BeginDisabled(s.ui.worker.busy());
+  if (ImGui::SliderInt("Harmonic grid", &grid, 32, 128, "%d cells") && grid != s.ui.harmonic_grid) {
+    set_harmonic_grid(s, grid);
+  }
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Cells on the longest side of the grid harmonic coordinates are solved on (32-128)");
 
   const bool busy = s.ui.worker.busy();
   ImGui::BeginDisabled(busy || !s.has_character() || !s.has_cage());

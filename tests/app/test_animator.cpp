@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <thread>
 
@@ -194,6 +195,43 @@ TEST_CASE("exporting the frames on the worker thread writes duration x fps + 1 m
   long files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
   CHECK(files == 5);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the Animator exports glTF morph targets on the worker thread", "[app][anim][gltf]") {
+  AppState s;
+  const Eigen::RowVector3d d = two_keyframes(s);
+  const std::string dir = cagelab_test::temp_folder("animator_gltf");
+  s.animation.gltf_path = dir + "/wave.glb";
+  s.animation.gltf_every_frame = true;
+  s.animation.gltf_fps = 4;  // 0, 0.25, ..., 1 s: 5 samples
+  s.animation.gltf_with_cage = true;
+  REQUIRE(start_export_gltf(s));
+  CHECK_FALSE(start_export_gltf(s));  // one job at a time
+  while (animation_job_running(s)) {
+    step_animation_job(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  // A GLB whose header gives its own length; the 5 samples are checked in depth by test_gltf_export.
+  std::ifstream in(s.animation.gltf_path, std::ios::binary);
+  REQUIRE(in);
+  char magic[4] = {};
+  std::uint32_t version = 0, length = 0;
+  in.read(magic, 4);
+  in.read(reinterpret_cast<char*>(&version), 4);
+  in.read(reinterpret_cast<char*>(&length), 4);
+  CHECK(std::string(magic, 4) == "glTF");
+  CHECK(version == 2);
+  CHECK(length == std::filesystem::file_size(s.animation.gltf_path));
+  // Each morph target is #V (character) or #C (cage) float deltas per sample: the file holds at least those.
+  const double floats = 3.0 * 5 * (s.document.character->vertex_count() + s.cage_vertex_count());
+  CHECK(length > 4.0 * floats);
+  CHECK(d.norm() > 0);
+  // Without weights there is nothing to export, and nothing is written.
+  REQUIRE(apply(s, SetCoords{CoordKind::None}));
+  s.animation.gltf_path = dir + "/none.glb";
+  CHECK_FALSE(start_export_gltf(s));
+  CHECK_FALSE(std::filesystem::exists(dir + "/none.glb"));
   std::filesystem::remove_all(dir);
 }
 

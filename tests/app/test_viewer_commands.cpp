@@ -24,6 +24,17 @@ double deviation_from_core(const AppState& s) {
   return (character_vertices(s) - expected).rowwise().norm().maxCoeff();
 }
 
+/// A small pair so tests stay quick: tests/data/cube.off around a copy of itself at half size.
+void open_nested_cubes(AppState& s, std::shared_ptr<Mesh>& inner, std::shared_ptr<Mesh>& outer) {
+  auto cube = std::make_shared<Mesh>();
+  REQUIRE(read_mesh(cagelab_test::test_data("cube.off"), *cube).ok);
+  inner = std::make_shared<Mesh>(*cube);
+  inner->V = (inner->V.rowwise() - inner->V.colwise().mean()) * 0.5;
+  outer = std::make_shared<Mesh>(*cube);
+  outer->V = outer->V.rowwise() - outer->V.colwise().mean();
+  REQUIRE(apply(s, ReplaceScene{inner, "inner.off", outer, "cube.off"}));
+}
+
 /// Handles sorted by decreasing x (the character's left paw end first).
 std::vector<int> handles_by_x(const AppState& s) {
   std::vector<int> order(static_cast<size_t>(s.cage_vertex_count()));
@@ -234,13 +245,8 @@ TEST_CASE("background binding reports progress, can be cancelled, and switching 
   // A small pair so the test stays quick: the cage around a coarse copy of itself.
   AppState s;
   s.ui.auto_bind = false;
-  auto cube = std::make_shared<Mesh>();
-  REQUIRE(read_mesh(cagelab_test::test_data("cube.off"), *cube).ok);
-  auto inner = std::make_shared<Mesh>(*cube);
-  inner->V = (inner->V.rowwise() - inner->V.colwise().mean()) * 0.5;
-  auto outer = std::make_shared<Mesh>(*cube);
-  outer->V = outer->V.rowwise() - outer->V.colwise().mean();
-  REQUIRE(apply(s, ReplaceScene{inner, "inner.off", outer, "cube.off"}));
+  std::shared_ptr<Mesh> inner, outer;
+  open_nested_cubes(s, inner, outer);
   CHECK(s.scene.binding == nullptr);
   REQUIRE(start_compute_weights(s, {CoordKind::MeanValue, CoordKind::Green}));
   CHECK_FALSE(start_compute_weights(s, {CoordKind::MeanValue}));  // one job at a time
@@ -264,6 +270,35 @@ TEST_CASE("background binding reports progress, can be cancelled, and switching 
   CHECK(cached_binding(t, CoordKind::Green) == nullptr);
   CHECK(t.scene.binding == nullptr);
   CHECK(t.ui.messages.empty());  // cancelling is not an error
+}
+
+TEST_CASE("harmonic coordinates bind in the background on the chosen grid", "[app][harmonic]") {
+  AppState s;
+  s.ui.auto_bind = false;
+  std::shared_ptr<Mesh> inner, outer;
+  open_nested_cubes(s, inner, outer);
+  set_harmonic_grid(s, 32);
+  CHECK(s.ui.harmonic_grid == 32);
+  REQUIRE(apply(s, SetCoords{CoordKind::Harmonic}));
+  REQUIRE(start_compute_weights(s, {CoordKind::Harmonic}));
+  wait_for_weights(s);
+  const auto coarse = cached_binding(s, CoordKind::Harmonic);
+  REQUIRE(coarse != nullptr);
+  CHECK(s.scene.binding == coarse);
+  // Partition of unity exactly, and the rest shape within the grid's accuracy.
+  CHECK((coarse->W().rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-12);
+  const double coarse_error = (coarse->W() * outer->V - inner->V).rowwise().norm().maxCoeff();
+  CHECK(coarse_error < 0.05 * bbox_diagonal(outer->V));
+  // Another grid forgets those weights and computes new ones, since harmonic coordinates are shown.
+  set_harmonic_grid(s, 64);
+  CHECK(cached_binding(s, CoordKind::Harmonic) != coarse);
+  wait_for_weights(s);
+  const auto fine = cached_binding(s, CoordKind::Harmonic);
+  REQUIRE(fine != nullptr);
+  CHECK(s.scene.binding == fine);
+  CHECK((fine->W().rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-12);
+  CHECK((fine->W() * outer->V - inner->V).rowwise().norm().maxCoeff() < 0.05 * bbox_diagonal(outer->V));
+  CHECK(fine->W().rows() == inner->vertex_count());  // (refinement itself is checked by the core tests)
 }
 
 TEST_CASE("picking and rectangle selection use the camera and the canvas size", "[app]") {
@@ -370,6 +405,29 @@ TEST_CASE("camera JSON round-trips and bad cameras change nothing", "[app][io]")
   REQUIRE(load_camera(t, dir + "/cam.json"));
   CHECK(t.view.camera.target == s.view.camera.target);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("every camera file of tests/data/bad is refused, naming the file, and changes nothing", "[app][io]") {
+  AppState s;
+  open_default_scene(s);
+  s.view.camera.orbit(10, 5, 600);
+  const render::Camera before = s.view.camera;
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(cagelab_test::test_data("bad"))) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("camera_", 0) != 0) continue;
+    ++files;
+    INFO(name);
+    s.ui.messages.clear();
+    CHECK_FALSE(load_camera(s, e.path().string()));
+    REQUIRE(s.ui.messages.size() == 1);
+    CHECK_THAT(s.ui.messages.front().text, Catch::Contains(name));
+    CHECK(s.view.camera.target == before.target);
+    CHECK(s.view.camera.distance == before.distance);
+    CHECK(s.view.camera.rotation == before.rotation);
+    CHECK(s.view.camera.fov_y_degrees == before.fov_y_degrees);
+  }
+  CHECK(files >= 10);
 }
 
 TEST_CASE("settings round-trip and out-of-range values are ignored", "[app][io]") {

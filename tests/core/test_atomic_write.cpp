@@ -173,18 +173,12 @@ TEST_CASE("atomic write: through a symbolic link the link survives", "[io]") {
 
 TEST_CASE("atomic write: on a tiny tmpfs, full and then read-only", "[io]") {
   TempDir dir;
-  // A private mount namespace keeps the tmpfs invisible outside this process; without the needed
-  // privileges (ordinary users, most CI runners) the test is skipped.
-  if (::unshare(CLONE_NEWNS) != 0 || ::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0 ||
-      ::mount("tmpfs", dir.path.c_str(), "tmpfs", 0, "size=64k") != 0) {
+  cagelab_test::PrivateTmpfs tmpfs(dir.path.string(), "64k");
+  if (!tmpfs.ok()) {
     WARN("skipped: cannot mount a tmpfs here (needs CAP_SYS_ADMIN)");
     SUCCEED();
     return;
   }
-  struct Unmount {
-    std::string p;
-    ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
-  } unmount{dir.path.string()};
   const std::string p = dir.file("doc.txt");
   REQUIRE(write_file_atomically(p, kOld).ok);
   Status s = write_file_atomically(p, [](std::ostream& os) {
@@ -201,7 +195,7 @@ TEST_CASE("atomic write: on a tiny tmpfs, full and then read-only", "[io]") {
   REQUIRE(write_file_atomically(p, "fits\n").ok);
   CHECK(slurp(p) == "fits\n");
 
-  REQUIRE(::mount(nullptr, dir.path.c_str(), nullptr, MS_REMOUNT | MS_RDONLY, nullptr) == 0);
+  REQUIRE(tmpfs.remount_read_only());
   s = write_file_atomically(p, "read-only\n");
   CHECK_FALSE(s.ok);
   CHECK_THAT(s.message, Catch::Contains(p));

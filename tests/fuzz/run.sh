@@ -4,8 +4,9 @@
 #
 #   tests/fuzz/run.sh [SECONDS] [TARGET...]
 #
-# TARGET is one of obj off ply weights animation session (default: all). The session target includes
-# app/session_file.cpp, which needs nlohmann-json and the core only. Exits 0 when every target ran its
+# TARGET is one of obj off ply weights animation session camera scene (default: all). The session target
+# includes app/session_file.cpp and the camera target render/camera.cpp, which need nlohmann-json (and
+# GLM) and the core only; the scene target includes app/scene_import.cpp (assimp, zlib). Exits 0 when every target ran its
 # time without a crash, 1 when one crashed (the reproducer path is printed), 2 on a build error.
 # Environment: CXX (default clang++-14 or clang++), FUZZ_JOBS (parallel builds and runs, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
@@ -16,12 +17,12 @@ repo="$(cd "$here/../.." && pwd)"
 seconds="${1:-10}"
 shift $(( $# > 0 ? 1 : 0 ))
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(obj off ply weights animation session)
+[ ${#targets[@]} -eq 0 ] && targets=(obj off ply weights animation session camera scene)
 jobs="${FUZZ_JOBS:-2}"
 build="${FUZZ_BUILD_DIR:-$repo/build-fuzz}"
 
 case "$seconds" in
-  '' | *[!0-9]*) echo "usage: $0 [SECONDS] [obj|off|ply|weights|animation|session ...]" >&2; exit 2 ;;
+  '' | *[!0-9]*) echo "usage: $0 [SECONDS] [obj|off|ply|weights|animation|session|camera|scene ...]" >&2; exit 2 ;;
 esac
 for t in "${targets[@]}"; do
   [ -f "$here/fuzz_read_$t.cpp" ] || { echo "fuzz: unknown target '$t'" >&2; exit 2; }
@@ -53,6 +54,8 @@ build_one() {
   local libs=() extra=()
   [ "$t" = obj ] && libs=(-ltinyobjloader_double)
   [ "$t" = session ] && extra=(-I "$repo" -DCAGELAB_TEST_DATA="\"$repo/tests/data\"")
+  [ "$t" = camera ] && extra=(-I "$repo")
+  [ "$t" = scene ] && extra=(-I "$repo") && libs=(-lassimp -lz)
   if ! "$CXX" -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
       -Wall -Wextra -I "$repo/core/include" -I /usr/include/eigen3 -DTINYOBJLOADER_USE_DOUBLE \
       -MMD -MF "$bin.d" "$src" "${extra[@]}" -o "$bin.tmp" "${libs[@]}" > "$build/logs/build_$t.log" 2>&1; then
@@ -86,6 +89,8 @@ seed ply "$data"/*.ply "$data"/bad/*.ply
 seed weights "$data"/bad/weights_*.txt "$data"/bad/fuzz_weights_*
 seed animation "$data"/bad/anim_*.txt "$data"/bad/fuzz_animation_* "$data"/anim/*.txt
 seed session "$data"/*.cagelab "$data"/bad/session_*.cagelab "$data"/bad/fuzz_session_*
+seed camera "$data"/bad/camera_*.json "$data"/bad/fuzz_camera_*
+seed scene "$data"/bad/fuzz_scene_*
 # Valid inputs the test data has no file for: weights for 4 vertices in a tetrahedron cage (mean value,
 # Green with 4 face columns, sparse) and an animation of that cage.
 printf '1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n' > "$work/corpus/weights/seed_dense.txt"
@@ -96,6 +101,13 @@ printf '0 0 1\n1 1 1\n2 2 0.5\n3 2 0.5\n3 3 1\n' > "$work/corpus/weights/seed_sp
   printf 'k 0\nk 1.5\n'
   for k in 0 1; do for c in 0 1 2 3; do printf 'c %d 0.%d -0.25 1e-3\n' "$k" "$c"; done; done
 } > "$work/corpus/animation/seed_tetra.txt"
+printf '{"cagelab_camera": 1, "target": [0.5, -1, 2e-3], "distance": 3.25, "rotation": [0.9, 0.1, -0.3, 0.2],\n "fov_y_degrees": 35}\n' \
+  > "$work/corpus/camera/seed_camera.json"
+# A triangle and a quad as an ASCII FBX geometry and as a Collada mesh.
+printf '; FBX 7.4.0 project file\nObjects:  {\n\tGeometry: 1000, "Geometry::quad", "Mesh" {\n\t\tVertices: *15 {\n\t\t\ta: 0,0,0,1,0,0,1,1,0,0,1,0,0.5,0.5,1\n\t\t}\n\t\tPolygonVertexIndex: *7 {\n\t\t\ta: 0,1,2,-4,0,1,-5\n\t\t}\n\t}\n}\n' \
+  > "$work/corpus/scene/seed.fbx"
+printf '<?xml version="1.0"?>\n<COLLADA><library_geometries><geometry id="g"><mesh>\n<source id="p"><float_array id="pa" count="12">0 0 0 1 0 0 1 1 0 0 1 0</float_array></source>\n<vertices id="v"><input semantic="POSITION" source="#p"/></vertices>\n<polylist count="2"><input semantic="VERTEX" source="#v" offset="0"/><vcount>3 3</vcount><p>0 1 2 0 2 3</p></polylist>\n</mesh></geometry></library_geometries></COLLADA>\n' \
+  > "$work/corpus/scene/seed.dae"
 
 # ---- run ----
 export seconds work
