@@ -44,40 +44,8 @@ grep -q "rendering frame 11/11" "$tmp/err" || fail "no progress on stderr: $(cat
 
 # The middle of a frame differs from its corner (the background): the character is drawn there.
 if command -v python3 > /dev/null; then
-  python3 - "$tmp/frames/frame_00005.png" << 'PY' || fail "frame 5 has only background pixels in the middle"
-import struct, sys, zlib
-data = open(sys.argv[1], "rb").read()
-assert data[:8] == b"\x89PNG\r\n\x1a\n"
-pos, idat, w, h, ctype = 8, b"", 0, 0, 0
-while pos < len(data):
-    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-    body = data[pos + 8:pos + 8 + n]
-    if kind == b"IHDR":
-        w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
-    elif kind == b"IDAT":
-        idat += body
-    pos += 12 + n
-bpp = {6: 4, 2: 3}[ctype]
-raw = zlib.decompress(idat)
-rows, prev, i = [], bytearray(w * bpp), 0
-for _ in range(h):
-    f = raw[i]; line = bytearray(raw[i + 1:i + 1 + w * bpp]); i += 1 + w * bpp
-    for x in range(len(line)):
-        a = line[x - bpp] if x >= bpp else 0
-        b = prev[x]; c = prev[x - bpp] if x >= bpp else 0
-        if f == 1: line[x] = (line[x] + a) & 255
-        elif f == 2: line[x] = (line[x] + b) & 255
-        elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
-        elif f == 4:
-            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-            line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-    rows.append(line); prev = line
-px = lambda x, y: tuple(rows[y][x * bpp:x * bpp + 3])
-bg = px(0, 0)
-centre = [px(x, y) for y in range(h * 3 // 8, h * 5 // 8) for x in range(w * 3 // 8, w * 5 // 8)]
-differ = sum(1 for p in centre if max(abs(p[j] - bg[j]) for j in range(3)) > 16)
-sys.exit(0 if differ > len(centre) // 10 else 1)
-PY
+  python3 "$(dirname "$0")/png_info.py" "$tmp/frames/frame_00005.png" --centre-differs ||
+    fail "frame 5 has only background pixels in the middle"
 fi
 
 # Errors: one line on stderr, non-zero exit.

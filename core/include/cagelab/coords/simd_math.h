@@ -31,26 +31,6 @@ inline double log(double x) {
   return k * 6.93147180369123816490e-01 - ((hfsq - (s * (hfsq + R) + k * 1.90821492927058770002e-10)) - f);
 }
 
-/// atan2(y, x) in [−π, π]; atan2(±0, x < 0) = ±π like the standard function, atan2(0, 0) = 0.
-inline double atan2(double y, double x) {
-  const double ax = std::fabs(x), ay = std::fabs(y);
-  const bool swap = ay > ax;
-  const double mn = swap ? ax : ay, mx = swap ? ay : ax;  // mn / mx in [0, 1]
-  const bool big = mn > 0.41421356237309504880 * mx;     // beyond tan(π/8): shift by π/4
-  const double num = big ? mn - mx : mn, den = big ? mn + mx : mx;
-  const double t = num / (den > 0 ? den : 1.0);
-  const double z = t * t;
-  const double p = ((((-8.750608600031904122785e-01 * z - 1.615753718733365076637e+01) * z - 7.500855792314704667340e+01) * z -
-                     1.228866684490136173410e+02) * z - 6.485021904942025371773e+01);
-  const double q = (((((z + 2.485846490142306297962e+01) * z + 1.650270098316988542046e+02) * z + 4.328810604912902668951e+02) * z +
-                     4.853903996359136964868e+02) * z + 1.945506571482613964425e+02);
-  double a = t + t * (z * p / q);
-  a = big ? a + (0.78539816339744830962 + 0.5 * 6.123233995736765886130e-17) : a;  // + π/4
-  a = swap ? (1.57079632679489661923 + 6.123233995736765886130e-17) - a : a;      // π/2 − a
-  a = x < 0 ? (3.14159265358979323846 + 1.2246467991473531772e-16) - a : a;      // π − a
-  return std::copysign(a, y);
-}
-
 /// atan2(y, x) for y, x ≥ 0 (not both 0), in [0, π/2]: the first quadrant of atan2, a few operations
 /// cheaper.
 inline double atan2_first_quadrant(double y, double x) {
@@ -66,6 +46,15 @@ inline double atan2_first_quadrant(double y, double x) {
   double a = t + t * (z * p / q);
   a = big ? a + (0.78539816339744830962 + 0.5 * 6.123233995736765886130e-17) : a;
   return swap ? (1.57079632679489661923 + 6.123233995736765886130e-17) - a : a;
+}
+
+/// atan2(y, x) in [−π, π]; atan2(±0, x < 0) = ±π like the standard function, atan2(0, 0) = 0.
+inline double atan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  // (0, 0) is read as (0, 1): angle 0, without dividing 0 by 0.
+  double a = atan2_first_quadrant(ay, (ax > 0) | (ay > 0) ? ax : 1.0);
+  a = x < 0 ? (3.14159265358979323846 + 1.2246467991473531772e-16) - a : a;  // π − a
+  return std::copysign(a, y);
 }
 
 }  // namespace cagelab::simd
