@@ -51,6 +51,7 @@ constexpr FlagOption kFlagOptions[] = {
     {"draw_character", &RenderOptions::draw_character}, {"wireframe", &RenderOptions::wireframe},
     {"show_weights", &RenderOptions::show_weights},     {"show_negative", &RenderOptions::show_negative},
     {"draw_cage", &RenderOptions::draw_cage},           {"draw_handles", &RenderOptions::draw_handles},
+    {"cull_back_faces", &RenderOptions::cull_back_faces},
 };
 struct ColourOption {
   const char* key;

@@ -314,12 +314,23 @@ void Viewer::layout_and_panels() {
   const ImGuiWindowFlags side_flags =
       ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus;
 
+  // The side panels' backgrounds are filled by a scissored clear before ImGui draws (see
+  // fill_panel_backgrounds): blending them over half a million pixels is a tenth of a software frame.
+  panel_rects_.clear();
+  const auto begin_side_panel = [&](const char* name) {
+    ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0, 0, 0, 0));
+    const bool open = ImGui::Begin(name, nullptr, side_flags);
+    ImGui::PopStyleColor();
+    const ImVec2 p = ImGui::GetWindowPos(), z = ImGui::GetWindowSize();
+    panel_rects_.push_back({p.x, p.y, z.x, z.y});
+    return open;
+  };
   float left = 0.0f, right = 0.0f;
   if (s.ui.show_left_column) {
     ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x, top), ImGuiCond_Always);
     ImGui::SetNextWindowSize(ImVec2(fs * 25.0f, height), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSizeConstraints(ImVec2(fs * 16.0f, height), ImVec2(std::max(fs * 16.0f, W * 0.45f), height));
-    if (ImGui::Begin("CageLab##left", nullptr, side_flags)) {
+    if (begin_side_panel("CageLab##left")) {
       if (s.ui.show_fbx_importer) draw_fbx_importer_panel(s);
       draw_character_panel(s);
       draw_cage_panel(s);
@@ -332,7 +343,7 @@ void Viewer::layout_and_panels() {
     ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + W, top), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
     ImGui::SetNextWindowSize(ImVec2(fs * 16.0f, height), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSizeConstraints(ImVec2(fs * 11.0f, height), ImVec2(std::max(fs * 11.0f, W * 0.3f), height));
-    if (ImGui::Begin("Tools##right", nullptr, side_flags)) draw_tools_panel(s);
+    if (begin_side_panel("Tools##right")) draw_tools_panel(s);
     right = ImGui::GetWindowWidth();
     ImGui::End();
   }
@@ -372,6 +383,23 @@ void Viewer::layout_and_panels() {
   draw_canvas_overlay(s, lo, hi, effective);
   draw_compare_overlay(s, lo, hi, effective);
   draw_metrics_window(s);
+}
+
+void Viewer::fill_panel_backgrounds(int framebuffer_height, const std::array<float, 3>& clear_colour) {
+  // What ImGui's blend of the window background over the cleared window would give.
+  const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  const float a = bg.w;
+  glClearColor(a * bg.x + (1 - a) * clear_colour[0], a * bg.y + (1 - a) * clear_colour[1],
+               a * bg.z + (1 - a) * clear_colour[2], 1.0f);
+  const float ps = state_->ui.pixel_scale;
+  glEnable(GL_SCISSOR_TEST);
+  for (const std::array<float, 4>& r : panel_rects_) {
+    const int x0 = static_cast<int>(std::lround(r[0] * ps)), x1 = static_cast<int>(std::lround((r[0] + r[2]) * ps));
+    const int y0 = static_cast<int>(std::lround(r[1] * ps)), y1 = static_cast<int>(std::lround((r[1] + r[3]) * ps));
+    glScissor(x0, framebuffer_height - y1, std::max(0, x1 - x0), std::max(0, y1 - y0));
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  glDisable(GL_SCISSOR_TEST);
 }
 
 CompareRenderer& Viewer::compare_renderer() {
@@ -505,7 +533,8 @@ bool Viewer::frame() {
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   glViewport(0, 0, fbw, fbh);
   const auto& bg = s.view.render.background;
-  glClearColor(bg[0] * 0.6f, bg[1] * 0.6f, bg[2] * 0.6f, 1.0f);
+  const std::array<float, 3> window_clear{bg[0] * 0.6f, bg[1] * 0.6f, bg[2] * 0.6f};
+  glClearColor(window_clear[0], window_clear[1], window_clear[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   render::RenderOptions o = s.view.render;
   o.handle_radius = handle_radius(s);
@@ -517,6 +546,7 @@ bool Viewer::frame() {
   else if (cv.width > 1 && cv.height > 1)
     canvas_->draw(s.view.camera, o, cv);
   glViewport(0, 0, fbw, fbh);
+  fill_panel_backgrounds(fbh, window_clear);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   if (keep_window_image_) last_window_image_ = render::read_pixels(0, 0, fbw, fbh);
   if (s.ui.snapshot_requested) take_snapshot();

@@ -1,6 +1,7 @@
 #pragma once
 // The viewer window: GLFW + Dear ImGui + the canvas around an AppState. One frame at a time
 // (frame()), so the command line, the benchmark and the tests drive the same loop.
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -88,6 +89,9 @@ class Viewer {
   Viewer() = default;
   void sync_canvas();
   void layout_and_panels();
+  /// Fills the side panels' rectangles (their ImGui backgrounds are transparent) with the colour
+  /// ImGui's blend would have given, by a scissored clear.
+  void fill_panel_backgrounds(int framebuffer_height, const std::array<float, 3>& clear_colour);
   void update_title();
   void update_scene_bounds();
   /// A close asked by the window or File > Quit: false (and the close cancelled) while the unsaved-
@@ -109,6 +113,7 @@ class Viewer {
   std::string title_;
   Revisions uploaded_;
   bool framed_ = false;
+  std::vector<std::array<float, 4>> panel_rects_;  ///< side panels this frame: x, y, width, height (ImGui units)
   std::shared_ptr<const Mesh> framed_character_;
   bool imgui_ready_ = false;
   bool keep_window_image_ = false;

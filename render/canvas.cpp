@@ -1,5 +1,7 @@
 #include "render/canvas.h"
 
+#include <cagelab/cage_check.h>
+
 #include <glm/gtc/type_ptr.hpp>
 #include <stdexcept>
 
@@ -20,6 +22,7 @@ void set_matrices(const ShaderProgram& p, const glm::mat4& view, const glm::mat4
 
 Canvas::Canvas()
     : mesh_program_(shaders::mesh_vertex, shaders::mesh_fragment),
+      mesh_values_program_(shaders::with_values(shaders::mesh_vertex), shaders::with_values(shaders::mesh_fragment)),
       line_program_(shaders::line_vertex, shaders::line_fragment),
       sphere_program_(shaders::sphere_vertex, shaders::sphere_fragment) {
   character_vao_.attribute(0, character_positions_, 3);
@@ -57,6 +60,12 @@ void Canvas::set_character(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   character_index_count_ = static_cast<GLsizei>(triangles_.size());
   character_edge_index_count_ = static_cast<GLsizei>(edges.size());
   character_vertices_ = V.rows();
+  character_front_face_ = 0;
+  if (V.rows() > 0 && F.rows() > 0) {
+    const CageReport r = check_cage(Mesh{V, F});
+    if (r.closed && r.manifold && r.consistently_oriented && r.orientation != CageOrientation::Unknown)
+      character_front_face_ = r.orientation == CageOrientation::Outward ? GL_CCW : GL_CW;
+  }
   set_character_values({});
 }
 
@@ -121,20 +130,30 @@ void Canvas::draw(const Camera& camera, const RenderOptions& o, const Viewport& 
   const glm::mat4 projection(camera.projection_matrix(double(vp.width) / std::max(vp.height, 1)));
 
   if (o.draw_character && character_index_count_ > 0) {
-    mesh_program_.use();
-    set_matrices(mesh_program_, view, projection);
-    mesh_program_.set("u_shading", o.shading == Shading::None ? 0 : o.shading == Shading::Flat ? 1 : 2);
-    mesh_program_.set("u_show_values", o.show_weights && has_values_ ? 1 : 0);
-    mesh_program_.set("u_show_negative", o.show_negative ? 1 : 0);
-    mesh_program_.set("u_value_scale", o.weight_scale);
-    mesh_program_.set_vec3("u_colour", o.character_colour.data());
-    mesh_program_.set_vec3("u_negative_colour", o.negative_colour.data());
-    // Push the surface back a little so the wireframe and the cage lines win the depth test.
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0f, 1.0f);
+    const ShaderProgram& program = o.show_weights && has_values_ ? mesh_values_program_ : mesh_program_;
+    program.use();
+    set_matrices(program, view, projection);
+    program.set("u_shading", o.shading == Shading::None ? 0 : o.shading == Shading::Flat ? 1 : 2);
+    program.set("u_show_negative", o.show_negative ? 1 : 0);
+    program.set("u_value_scale", o.weight_scale);
+    program.set_vec3("u_colour", o.character_colour.data());
+    program.set_vec3("u_negative_colour", o.negative_colour.data());
+    // Push the surface back a little so the wireframe wins the depth test (only then: the offset
+    // makes a software rasteriser noticeably slower).
+    if (o.wireframe) {
+      glEnable(GL_POLYGON_OFFSET_FILL);
+      glPolygonOffset(1.0f, 1.0f);
+    }
+    if (o.cull_back_faces && character_front_face_ != 0) {
+      glEnable(GL_CULL_FACE);
+      glFrontFace(character_front_face_);
+      glCullFace(GL_BACK);
+    }
     character_vao_.bind();
     glDrawElements(GL_TRIANGLES, character_index_count_, GL_UNSIGNED_INT, nullptr);
     glDisable(GL_POLYGON_OFFSET_FILL);
+    glDisable(GL_CULL_FACE);
+    glFrontFace(GL_CCW);
     if (o.wireframe && character_edge_index_count_ > 0) {
       line_program_.use();
       set_matrices(line_program_, view, projection);

@@ -43,6 +43,8 @@ class Canvas {
   void set_selection(const std::vector<std::uint8_t>& selected);
 
   long character_vertex_count() const { return character_vertices_; }
+  /// True when the character is closed and consistently oriented, so its back faces can be culled.
+  bool character_cullable() const { return character_front_face_ != 0; }
   long cage_vertex_count() const { return cage_vertices_; }
 
   /// Draws into the bound framebuffer's `viewport` (clears that rectangle first).
@@ -52,7 +54,7 @@ class Canvas {
   Image render_image(const Camera& camera, const RenderOptions& options, int width, int height);
 
  private:
-  ShaderProgram mesh_program_, line_program_, sphere_program_;
+  ShaderProgram mesh_program_, mesh_values_program_, line_program_, sphere_program_;
 
   VertexArray character_vao_, character_edges_vao_;
   Buffer character_positions_{GL_ARRAY_BUFFER}, character_normals_{GL_ARRAY_BUFFER},
@@ -63,6 +65,9 @@ class Canvas {
   GLsizei character_index_count_ = 0, character_edge_index_count_ = 0;
   long character_vertices_ = 0;
   bool has_values_ = false;
+  /// GL_CCW / GL_CW: the winding of the outside of a closed, consistently oriented character;
+  /// 0 when it is open or inconsistent (drawn two-sided).
+  GLenum character_front_face_ = 0;
 
   VertexArray cage_vao_;
   Buffer cage_positions_{GL_ARRAY_BUFFER}, cage_edges_{GL_ELEMENT_ARRAY_BUFFER};

@@ -12,6 +12,11 @@ struct RenderOptions {
   Shading shading = Shading::Smooth;
   std::array<float, 3> character_colour{0.80f, 0.74f, 0.66f};
   bool wireframe = false;  ///< edges of the deformed mesh over the surface
+  /// Skip the back faces of a closed, consistently oriented character: they are hidden from outside,
+  /// and skipping them halves the triangles a software rasteriser fills. Off draws both sides, which
+  /// shows the inside from within the mesh and folded (inverted) parts of a deformed character.
+  /// Open or inconsistently oriented characters are always drawn two-sided.
+  bool cull_back_faces = true;
   std::array<float, 3> wireframe_colour{0.12f, 0.12f, 0.14f};
   // Weight view: the per-vertex values given to Canvas::set_character_values on the jet map.
   bool show_weights = false;

@@ -14,6 +14,12 @@ namespace cagelab::render::shaders {
   "  return base * (0.28 + 0.72 * diffuse) + vec3(0.12 * spec);\n"                \
   "}\n"
 
+std::string with_values(const char* source) {
+  std::string s(source);
+  const size_t eol = s.find('\n');
+  return s.insert(eol + 1, "#define SHOW_VALUES 1\n");
+}
+
 const char* const mesh_vertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -22,12 +28,16 @@ uniform mat4 u_view;
 uniform mat4 u_projection;
 out vec3 v_position;
 out vec3 v_normal;
+#ifdef SHOW_VALUES
 out float v_value;
+#endif
 void main() {
   vec4 p = u_view * vec4(a_position, 1.0);
   v_position = p.xyz;
   v_normal = mat3(u_view) * a_normal;
+#ifdef SHOW_VALUES
   v_value = a_value;
+#endif
   gl_Position = u_projection * p;
 }
 )";
@@ -35,9 +45,10 @@ void main() {
 const char* const mesh_fragment = "#version 330 core\n"
   "in vec3 v_position;\n"
   "in vec3 v_normal;\n"
-  "in float v_value;\n"
+  "#ifdef SHOW_VALUES\n"
+  "in float v_value;  // colour by v_value on the jet map\n"
+  "#endif\n"
   "uniform int u_shading;        // 0 none, 1 flat, 2 smooth\n"
-  "uniform int u_show_values;    // 1: colour by v_value on the jet map\n"
   "uniform int u_show_negative;  // 1: negative values in u_negative_colour\n"
   "uniform float u_value_scale;  // values are multiplied by this before the map\n"
   "uniform vec3 u_colour;\n"
@@ -50,13 +61,13 @@ const char* const mesh_fragment = "#version 330 core\n"
   CAGELAB_GLSL_LIGHTING
   "void main() {\n"
   "  vec3 base = u_colour;\n"
-  "  if (u_show_values == 1) {\n"
-  "    float t = v_value * u_value_scale;\n"
-  "    if (u_show_negative == 1 && v_value < -1e-4)\n"
-  "      base = mix(vec3(0.85), u_negative_colour, clamp(0.35 + 0.65 * (-t) * 4.0, 0.0, 1.0));\n"
-  "    else\n"
-  "      base = jet(t);\n"
-  "  }\n"
+  "#ifdef SHOW_VALUES\n"
+  "  float t = v_value * u_value_scale;\n"
+  "  if (u_show_negative == 1 && v_value < -1e-4)\n"
+  "    base = mix(vec3(0.85), u_negative_colour, clamp(0.35 + 0.65 * (-t) * 4.0, 0.0, 1.0));\n"
+  "  else\n"
+  "    base = jet(t);\n"
+  "#endif\n"
   "  vec3 c = base;\n"
   "  if (u_shading == 1) {\n"
   "    vec3 n = normalize(cross(dFdx(v_position), dFdy(v_position)));\n"

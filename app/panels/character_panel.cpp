@@ -78,6 +78,11 @@ void draw_character_panel(AppState& s) {
   ImGui::Checkbox("Wireframe", &r.wireframe);
   ImGui::SameLine();
   ImGui::ColorEdit3("Colour", r.character_colour.data(), ImGuiColorEditFlags_NoInputs);
+  ImGui::Checkbox("Cull back faces", &r.cull_back_faces);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Skips the hidden back faces of a closed, consistently oriented character (faster).\n"
+                      "Turn off to see it from inside, or folded parts of a deformed character.\n"
+                      "Open meshes are always drawn two-sided.");
 
   int shading = r.shading == render::Shading::None ? 0 : r.shading == render::Shading::Flat ? 1 : 2;
   ImGui::TextUnformatted("Shading");

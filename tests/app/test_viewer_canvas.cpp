@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "app/picking.h"
+#include "cagelab/cage_check.h"
 #include "app_test_util.h"
 #include "render/canvas.h"
 #include "render/gl_context.h"
@@ -159,4 +160,62 @@ TEST_CASE("the wireframe follows the deformed mesh", "[app][deform]") {
       if (c.r < 60 && c.g < 60 && c.b < 60) ++dark;
     }
   CHECK(dark > 100);
+}
+
+TEST_CASE("back faces are culled only where that cannot change the picture", "[app]") {
+  CAGELAB_REQUIRE_GL(context);
+  AppState s;
+  open_default_scene(s);
+  s.view.camera.rotation = glm::dquat(std::cos(0.3), 0.0, std::sin(0.3), 0.0);
+  frame_all(s);
+  s.view.render.draw_cage = false;
+  const auto count_differences = [](const render::Image& a, const render::Image& b) {
+    long n = 0;
+    for (size_t i = 0; i < a.rgba.size(); i += 4)
+      if (a.rgba[i] != b.rgba[i] || a.rgba[i + 1] != b.rgba[i + 1] || a.rgba[i + 2] != b.rgba[i + 2]) ++n;
+    return n;
+  };
+  const auto character_pixels = [&](const render::Image& img) {
+    long n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x)
+        if (!near_colour(at(img, x, y), s.view.render.background, 3)) ++n;
+    return n;
+  };
+  render::Canvas canvas;
+  s.view.render.cull_back_faces = false;
+  const render::Image two_sided = render_state(canvas, s, false);
+  REQUIRE(canvas.character_cullable());  // the bundled character is closed and outward
+  s.view.render.cull_back_faces = true;
+  const render::Image culled = render_state(canvas, s, false);
+  REQUIRE(character_pixels(culled) > 20000);
+  // Seen from outside, the culled back faces were all hidden.
+  CHECK(count_differences(two_sided, culled) <= character_pixels(culled) / 1000);
+
+  // The same character with every face turned inward: the other winding is culled instead.
+  Mesh inward = *s.document.character;
+  flip_orientation(inward);
+  canvas.set_character(character_vertices(s), inward.F);
+  REQUIRE(canvas.character_cullable());
+  render::RenderOptions o = s.view.render;
+  const render::Image inward_culled = canvas.render_image(s.view.camera, o, s.ui.canvas_width, s.ui.canvas_height);
+  CHECK(count_differences(two_sided, inward_culled) <= character_pixels(culled) / 1000);
+
+  // An open character (the faces facing the camera removed) is drawn two-sided: its inside shows.
+  const Eigen::MatrixXd V = character_vertices(s);
+  const Eigen::MatrixXi& F = s.document.character->F;
+  const glm::dvec3 e = s.view.camera.eye();
+  const Eigen::Vector3d eye(e.x, e.y, e.z);
+  std::vector<int> keep;
+  for (int f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    if ((b - a).cross(c - a).dot(eye - a) <= 0) keep.push_back(f);  // back faces only
+  }
+  REQUIRE(keep.size() > 100);
+  Eigen::MatrixXi open(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t i = 0; i < keep.size(); ++i) open.row(static_cast<Eigen::Index>(i)) = F.row(keep[i]);
+  canvas.set_character(V, open);
+  CHECK_FALSE(canvas.character_cullable());
+  const render::Image open_img = canvas.render_image(s.view.camera, o, s.ui.canvas_width, s.ui.canvas_height);
+  CHECK(character_pixels(open_img) > character_pixels(culled) / 2);
 }
