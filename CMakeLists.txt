@@ -13,6 +13,7 @@ option(CAGELAB_NATIVE "Optimise for this processor (-march=native)" ON)
 option(CAGELAB_BUILD_APP "Build the viewer, command line and benchmark" ON)
 option(CAGELAB_BUILD_TESTS "Build the tests" ON)
 option(CAGELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CAGELAB_UNITY_BUILD "Compile the app library's files in groups (faster full builds)" ON)
 
 add_compile_options(-Wall -Wextra)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")

@@ -6,8 +6,10 @@ target_include_directories(cagelab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cagelab_app PUBLIC cagelab_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(cagelab_app PUBLIC CAGELAB_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets"
                                               CAGELAB_VERSION="${PROJECT_VERSION}")
-# The heavy headers most of its files include, parsed once.
+# The heavy headers most of its files include, parsed once; and its files compiled in groups of six
+# (a unity build), which parses each group's headers once too.
 target_precompile_headers(cagelab_app PRIVATE <Eigen/Dense> <nlohmann/json.hpp> <memory> <string> <vector>)
+set_target_properties(cagelab_app PROPERTIES UNITY_BUILD ${CAGELAB_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
 
 add_executable(cagelab main.cpp)
 target_link_libraries(cagelab PRIVATE cagelab_app)

@@ -9,45 +9,16 @@
 #include <string>
 
 #include "app/cli.h"
+#include "app/cli_output.h"
+#include "app/coords_compute.h"
 #include "app/scene_input.h"
 #include "cagelab/animation_io.h"
-#include "cagelab/binding.h"
 #include "cagelab/frame_export.h"
 #include "cagelab/keyframe_track.h"
 #include "cagelab/weights_io.h"
 
 namespace cagelab::app {
 namespace {
-
-int fail(const Status& s) {
-  std::cerr << "cagelab: " << s.message << "\n";
-  return 1;
-}
-
-void print_warnings(const Status& s) {
-  for (const std::string& w : s.warnings) std::cerr << "cagelab: warning: " << w << "\n";
-}
-
-/// Progress on stderr: a rewritten line on a terminal, a line every 10% otherwise; quiet for short jobs.
-Progress stderr_progress(const std::string& what) {
-  const bool tty = ::isatty(2);
-  auto last = std::make_shared<int>(-1);
-  const auto start = std::chrono::steady_clock::now();
-  return [=](double f) {
-    const int pct = static_cast<int>(f * 100.0);
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed < 0.3 && f < 1.0) return true;
-    if (*last < 0 && f >= 1.0) return true;  // finished before the first report
-    if (tty ? pct != *last : pct / 10 != *last / 10 || *last < 0) {
-      if (tty)
-        std::fprintf(stderr, "\r%s %3d%%%s", what.c_str(), pct, f >= 1.0 ? "\n" : "");
-      else
-        std::fprintf(stderr, "%s %d%%\n", what.c_str(), pct);
-      *last = pct;
-    }
-    return true;
-  };
-}
 
 struct ExportFramesArgs {
   SceneInput scene;
@@ -81,7 +52,7 @@ Status bind_scene(const ExportFramesArgs& a, const Mesh& character, const Mesh& 
   }
   BindOptions opt;
   opt.threads = a.threads;
-  return cagelab::bind(character, cage, kind, b, stderr_progress(std::string("binding ") + coord_kind_label(kind)),
+  return compute_binding(character, cage, kind, b, stderr_progress(std::string("binding ") + coord_kind_label(kind)),
                        opt);
 }
 

@@ -6,9 +6,14 @@
 //
 // Times are wall-clock seconds; "ns/pair" is seconds × threads / (#vertices × #cage faces), i.e. the
 // cost of one (vertex, face) evaluation on one thread. The same figure from the process's CPU time is
-// printed too: on a machine shared with other work it is the one that does not depend on that load. The first bind in the process is "cold" (fresh
-// pages, cold caches), the others "warm"; for repeated measurements the best and the median are shown.
+// printed too: on a machine shared with other work it is the one that does not depend on that load.
+// A "cold" bind is the first one in a fresh process (forked for it: fresh pages, cold caches), the
+// others are "warm"; for repeated measurements the best and the median are shown. The kernel (system)
+// time of each is printed beside it: on a virtual machine whose host takes freed memory back, the
+// first touch of every page is a fault on the host too, and that is where a cold bind loses its time.
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -20,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "cagelab/binding.h"
+#include "app/coords_compute.h"
 #include "cagelab/io/read_mesh.h"
 
 using namespace cagelab;
@@ -36,6 +41,13 @@ double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// System (kernel) CPU time of the whole process, in seconds.
+double system_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
 }
 
 /// User + system CPU time of the whole process (all threads), in seconds.
@@ -114,30 +126,64 @@ Eigen::MatrixXd random_pose(const Mesh& cage, unsigned seed) {
 struct BindTimes {
   std::vector<double> seconds;  // [0] is the first bind of this scene
   std::vector<double> cpu;      // process CPU seconds of each bind (all threads)
-  bool first_in_process = false;
+  std::vector<double> system;   // of which in the kernel
   Status status;
 };
-
-bool g_bound_before = false;
 
 BindTimes time_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, int repeat,
                     Binding* keep = nullptr) {
   BindTimes t;
-  t.first_in_process = !g_bound_before;
   BindOptions opt;
   opt.threads = threads;
   for (int r = 0; r < repeat; ++r) {
     Binding b;
     const auto t0 = Clock::now();
-    const double c0 = cpu_seconds();
-    t.status = bind(character, cage, kind, b, {}, opt);
+    const double c0 = cpu_seconds(), k0 = system_seconds();
+    t.status = app::compute_binding(character, cage, kind, b, {}, opt);
     t.seconds.push_back(seconds_since(t0));
     t.cpu.push_back(cpu_seconds() - c0);
-    g_bound_before = true;
+    t.system.push_back(system_seconds() - k0);
     if (!t.status) return t;
     if (keep && r == repeat - 1) *keep = std::move(b);
   }
   return t;
+}
+
+/// One bind in a forked child, the first in its address space: wall and kernel seconds. False when the
+/// child could not run or its bind failed.
+bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, double& seconds,
+               double& system) {
+  int fd[2];
+  if (::pipe(fd) != 0) return false;
+  std::fflush(stdout);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd[0]);
+    ::close(fd[1]);
+    return false;
+  }
+  if (pid == 0) {
+    ::close(fd[0]);
+    BindOptions opt;
+    opt.threads = threads;
+    Binding b;
+    const auto t0 = Clock::now();
+    const double k0 = system_seconds();
+    const Status st = app::compute_binding(character, cage, kind, b, {}, opt);
+    const double r[2] = {st ? seconds_since(t0) : -1.0, system_seconds() - k0};
+    const bool sent = ::write(fd[1], r, sizeof r) == static_cast<ssize_t>(sizeof r);
+    ::_exit(sent ? 0 : 1);
+  }
+  ::close(fd[1]);
+  double r[2] = {-1.0, 0.0};
+  const bool got = ::read(fd[0], r, sizeof r) == static_cast<ssize_t>(sizeof r);
+  ::close(fd[0]);
+  int wstatus = 0;
+  ::waitpid(pid, &wstatus, 0);
+  if (!got || r[0] < 0) return false;
+  seconds = r[0];
+  system = r[1];
+  return true;
 }
 
 double ns_per_pair(double seconds, int threads, long nv, long nf) {
@@ -163,19 +209,23 @@ void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
     }
     std::vector<double> warm(t.seconds.begin() + 1, t.seconds.end()), warm_cpu(t.cpu.begin() + 1, t.cpu.end());
     if (warm.empty()) warm = t.seconds, warm_cpu = t.cpu;
-    const double wb = best(warm), wm = median(warm), cold = t.seconds.front();
+    const double wb = best(warm), wm = median(warm), first = t.seconds.front();
     const double ns = ns_per_pair(wb, threads, nv, nf), ns_med = ns_per_pair(wm, threads, nv, nf);
     const double ns_cpu = ns_per_pair(best(warm_cpu), 1, nv, nf);  // CPU seconds already sum the threads
     const double ns_target = mvc ? 12.0 : 15.0;
-    std::printf("  %-5s bind %s %.3f s, warm best %.3f s median %.3f s; %.2f ns/pair/thread (median %.2f)",
-                coord_kind_name(kind), t.first_in_process ? "cold (first in process)" : "first", cold, wb, wm, ns, ns_med);
+    std::printf("  %-5s bind first %.3f s, warm best %.3f s median %.3f s; %.2f ns/pair/thread (median %.2f)",
+                coord_kind_name(kind), first, wb, wm, ns, ns_med);
     if (targets) {
       std::printf("  [<= %.0f ns: %s]", ns_target, verdict(ns <= ns_target));
       if (nv >= 200000 && nc >= 500) {
         const double s_target = mvc ? 1.5 : 2.0;
         std::printf(" [<= %.1f s: %s]", s_target, verdict(wb <= s_target));
-        if (t.first_in_process)
-          std::printf(" [cold - warm %.3f s <= 0.2 s: %s]", cold - wb, verdict(cold - wb <= 0.2));
+        double cold = 0, cold_system = 0;
+        if (cold_bind(s.character, s.cage, kind, threads, cold, cold_system))
+          std::printf("\n        cold (fresh process) %.3f s, kernel time %.2f s; warm kernel time %.2f s"
+                      " [cold - warm %.3f s <= 0.2 s: %s]",
+                      cold, cold_system, median(std::vector<double>(t.system.begin() + 1, t.system.end())), cold - wb,
+                      verdict(cold - wb <= 0.2));
       }
     }
     std::printf("\n        CPU time: %.2f ns/pair (best warm; independent of other load on the machine)", ns_cpu);
@@ -236,7 +286,7 @@ int run_csv(const std::string& mesh_path, const std::string& cage_path, const st
     Binding b;
     const auto t0 = Clock::now();
     const double c0 = cpu_seconds();
-    s = bind(character, cage, kind, b, {}, opt);
+    s = app::compute_binding(character, cage, kind, b, {}, opt);
     const double sec = seconds_since(t0), cpu = cpu_seconds() - c0;
     if (!s) return std::fprintf(stderr, "cagelab-bench: %s\n", s.message.c_str()), 1;
     std::printf("%s,%ld,%ld,%ld,%d,%d,%d,%.6f,%.3f,%.6f,%.3f,%.0f\n", coord_kind_name(kind), character.vertex_count(),
@@ -283,7 +333,6 @@ int main(int argc, char** argv) {
     scenes.push_back({"generated blob 5k in 160-vertex cage", blob_character(5000), cage160});
     scenes.push_back({"generated blob 10k in 500-vertex cage", blob_character(10000), cage500});
   } else {
-    // The 200k × 500 scene first, so that its first bind is the process's cold one.
     scenes.push_back({"generated blob 200k in 500-vertex cage", blob_character(200000), cage500});
     for (long n : {10000L, 50000L, 200000L})
       for (const Mesh* c : {&cage160, &cage500}) {

@@ -14,14 +14,17 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_output.h"
+#include "app/coords_compute.h"
 #include "app/scene_input.h"
-#include "cagelab/binding.h"
 #include "cagelab/coords/harmonic.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/metrics.h"
 
 namespace cagelab::app {
 namespace {
+
+int fail_message(const std::string& message) { return fail(Status::error(message)); }
 
 struct CompareArgs {
   SceneInput scene;
@@ -141,20 +144,6 @@ void print_json(const std::vector<CompareRow>& rows, const CompareArgs& a, const
   std::cout << j.dump(2) << "\n";
 }
 
-/// Progress on a terminal's stderr (a rewritten line); silent when stderr is not a terminal.
-Progress terminal_progress(const std::string& what) {
-  if (!::isatty(2)) return {};
-  auto last = std::make_shared<int>(-1);
-  return [what, last](double f) {
-    const int pct = static_cast<int>(f * 100.0);
-    if (pct != *last) {
-      std::fprintf(stderr, "\r%s %3d%%%s", what.c_str(), pct, f >= 1.0 ? "\r\033[K" : "");
-      *last = pct;
-    }
-    return true;
-  };
-}
-
 Status parse_kinds(const std::string& list, std::vector<CoordKind>& kinds) {
   std::stringstream ss(list);
   std::string item;
@@ -172,31 +161,26 @@ Status parse_kinds(const std::string& list, std::vector<CoordKind>& kinds) {
   return Status::success();
 }
 
-int fail(const std::string& message) {
-  std::cerr << "cagelab: " << message << "\n";
-  return 1;
-}
-
 int run_compare(const CompareArgs& a) {
   std::vector<CoordKind> kinds;
   Status s = parse_kinds(a.coords, kinds);
-  if (!s) return fail(s.message);
+  if (!s) return fail(s);
   if (a.grid < harmonic_grid_min || a.grid > harmonic_grid_max)
-    return fail("--grid " + std::to_string(a.grid) + " is out of range (" + std::to_string(harmonic_grid_min) + "-" +
+    return fail_message("--grid " + std::to_string(a.grid) + " is out of range (" + std::to_string(harmonic_grid_min) + "-" +
                 std::to_string(harmonic_grid_max) + ")");
   Mesh character, cage, pose;
   s = load_scene(a.scene, character, cage);
-  if (!s) return fail(s.message);
+  if (!s) return fail(s);
   for (const std::string& w : s.warnings) std::cerr << "cagelab: warning: " << w << "\n";
   const bool has_pose = !a.pose.empty();
   if (has_pose) {
     s = read_mesh(a.pose, pose);
-    if (!s) return fail(s.message);
+    if (!s) return fail(s);
     if (pose.vertex_count() != cage.vertex_count())
-      return fail(a.pose + ": the pose has " + std::to_string(pose.vertex_count()) + " vertices but the cage has " +
+      return fail_message(a.pose + ": the pose has " + std::to_string(pose.vertex_count()) + " vertices but the cage has " +
                   std::to_string(cage.vertex_count()));
     if (pose.F.rows() != cage.F.rows() || pose.F != cage.F)
-      return fail(a.pose + ": the pose's faces differ from the cage's");
+      return fail_message(a.pose + ": the pose's faces differ from the cage's");
   }
 
   const double diag = bbox_diagonal(character.V);
@@ -205,14 +189,14 @@ int run_compare(const CompareArgs& a) {
   for (CoordKind kind : kinds) {
     CompareRow row;
     row.kind = kind;
-    const Progress progress = terminal_progress(std::string("binding ") + coord_kind_label(kind));
+    const Progress progress = stderr_progress(std::string("binding ") + coord_kind_label(kind), true);
     Eigen::MatrixXd rest, posed;
     auto t0 = std::chrono::steady_clock::now();
     if (kind == CoordKind::Harmonic) {
       Eigen::MatrixXd W;
-      s = harmonic_coordinates(character.V, cage, a.grid, W, progress, a.threads);
+      s = compute_harmonic(character.V, cage, a.grid, W, progress, a.threads);
       row.bind_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!s) return fail(std::string(coord_kind_name(kind)) + ": " + s.message);
+      if (!s) return fail_message(std::string(coord_kind_name(kind)) + ": " + s.message);
       row.weight_bytes = static_cast<long long>(W.size()) * static_cast<long long>(sizeof(double));
       row.metrics = weight_metrics(character.V, character.F, cage.V, W);
       rest = W * cage.V;
@@ -222,9 +206,9 @@ int run_compare(const CompareArgs& a) {
       BindOptions opt;
       opt.threads = a.threads;
       opt.harmonic_grid = a.grid;
-      s = cagelab::bind(character, cage, kind, b, progress, opt);
+      s = compute_binding(character, cage, kind, b, progress, opt);
       row.bind_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!s) return fail(std::string(coord_kind_name(kind)) + ": " + s.message);
+      if (!s) return fail_message(std::string(coord_kind_name(kind)) + ": " + s.message);
       row.weight_bytes = static_cast<long long>(b.W().size() + b.Psi().size()) * static_cast<long long>(sizeof(double));
       row.metrics = weight_metrics(character.V, character.F, cage.V, b.W());
       rest = b.deform(cage.V);

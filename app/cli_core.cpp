@@ -7,9 +7,10 @@
 #include <sstream>
 
 #include "app/cli.h"
+#include "app/cli_output.h"
+#include "app/coords_compute.h"
 #include "app/scene_import.h"
 #include "app/scene_input.h"
-#include "cagelab/binding.h"
 #include "cagelab/cage_check.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
@@ -17,35 +18,6 @@
 
 namespace cagelab::app {
 namespace {
-
-int fail(const Status& s) {
-  std::cerr << "cagelab: " << s.message << "\n";
-  return 1;
-}
-
-void print_warnings(const Status& s) {
-  for (const std::string& w : s.warnings) std::cerr << "cagelab: warning: " << w << "\n";
-}
-
-/// Progress on stderr: a rewritten line on a terminal, a line every 10% otherwise.
-Progress stderr_progress(const std::string& what) {
-  const bool tty = ::isatty(2);
-  auto last = std::make_shared<int>(-1);
-  auto start = std::chrono::steady_clock::now();
-  return [=](double f) {
-    const int pct = static_cast<int>(f * 100.0);
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed < 0.3 && f < 1.0) return true;
-    if (tty ? pct != *last : pct / 10 != *last / 10 || (*last < 0)) {
-      if (tty)
-        std::fprintf(stderr, "\r%s %3d%%%s", what.c_str(), pct, f >= 1.0 ? "\n" : "");
-      else
-        std::fprintf(stderr, "%s %d%%\n", what.c_str(), pct);
-      *last = pct;
-    }
-    return true;
-  };
-}
 
 CoordKind require_kind(const std::string& name) {
   CoordKind k = CoordKind::None;
@@ -128,7 +100,7 @@ Status bind_scene(const BindArgs& a, const Mesh& character, const Mesh& cage, Bi
   opt.threads = a.threads;
   opt.harmonic_grid = a.grid;
   const CoordKind kind = require_kind(a.coords);
-  Status r = cagelab::bind(character, cage, kind, b, stderr_progress(std::string("binding ") + coord_kind_label(kind)), opt);
+  Status r = compute_binding(character, cage, kind, b, stderr_progress(std::string("binding ") + coord_kind_label(kind)), opt);
   if (!r) return r;
   for (auto& w : r.warnings) s.warnings.push_back(w);
   return s;

@@ -7,38 +7,16 @@
 #include <iostream>
 #include <memory>
 
+#include "app/cli_output.h"
+#include "app/coords_compute.h"
 #include "app/gltf_export.h"
 #include "app/scene_import.h"
 #include "app/scene_input.h"
 #include "cagelab/animation_io.h"
-#include "cagelab/binding.h"
 #include "cagelab/weights_io.h"
 
 namespace cagelab::app {
 namespace {
-
-int fail(const Status& s) {
-  std::cerr << "cagelab: " << s.message << "\n";
-  return 1;
-}
-
-void print_warnings(const Status& s) {
-  for (const std::string& w : s.warnings) std::cerr << "cagelab: warning: " << w << "\n";
-}
-
-/// Progress on stderr: a rewritten line on a terminal, nothing otherwise.
-Progress terminal_progress(const std::string& what) {
-  if (!::isatty(2)) return no_progress();
-  auto last = std::make_shared<int>(-1);
-  return [what, last](double f) {
-    const int pct = static_cast<int>(f * 100.0);
-    if (pct != *last) {
-      std::fprintf(stderr, "\r%s %3d%%%s", what.c_str(), pct, f >= 1.0 ? "\n" : "");
-      *last = pct;
-    }
-    return true;
-  };
-}
 
 struct GltfArgs {
   SceneInput scene;
@@ -76,7 +54,7 @@ int run_export_gltf(const GltfArgs& a) {
   } else {
     BindOptions opt;
     opt.threads = a.threads;
-    s = cagelab::bind(character, cage, kind, b, terminal_progress(std::string("binding ") + coord_kind_label(kind)),
+    s = compute_binding(character, cage, kind, b, stderr_progress(std::string("binding ") + coord_kind_label(kind), true),
                       opt);
     if (!s) return fail(s);
     print_warnings(s);
@@ -86,7 +64,7 @@ int run_export_gltf(const GltfArgs& a) {
   o.with_cage = a.with_cage;
   o.normals = !a.no_normals;
   o.interpolation = a.step ? GltfInterpolation::Step : GltfInterpolation::Linear;
-  s = export_animation_gltf(character, b, track, o, a.output, terminal_progress("exporting"));
+  s = export_animation_gltf(character, b, track, o, a.output, stderr_progress("exporting", true));
   if (!s) return fail(s);
   const size_t samples = gltf_sample_times(track, o).size();
   std::cerr << "cagelab: wrote " << a.output << " (" << samples << " morph targets, " << character.vertex_count()

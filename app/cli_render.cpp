@@ -35,23 +35,23 @@ struct RenderArgs {
   double fps = 30;
 };
 
-int fail(const std::string& m) {
+int render_failure(const std::string& m) {
   std::cerr << "cagelab render: " << m << "\n";
   return 1;
 }
 
 int run_render(const RenderArgs& a) {
-  if (a.output.empty() == a.video.empty()) return fail("give either -o frames_dir or --video out.mp4");
+  if (a.output.empty() == a.video.empty()) return render_failure("give either -o frames_dir or --video out.mp4");
   int width = 0, height = 0;
-  if (!parse_size(a.size, width, height)) return fail("--size: '" + a.size + "' is not WxH (e.g. 1280x720)");
+  if (!parse_size(a.size, width, height)) return render_failure("--size: '" + a.size + "' is not WxH (e.g. 1280x720)");
   if (!a.video.empty() && (width % 2 || height % 2))
-    return fail("--size: a video needs an even width and height (yuv420p), got " + a.size);
+    return render_failure("--size: a video needs an even width and height (yuv420p), got " + a.size);
   CoordKind kind = CoordKind::MeanValue;
-  if (!parse_coord_kind(a.coords, kind)) return fail("--coords: '" + a.coords + "' (expected mvc, green or none)");
+  if (!parse_coord_kind(a.coords, kind)) return render_failure("--coords: '" + a.coords + "' (expected mvc, green or none)");
   Interpolation interp = Interpolation::Linear;
   if (!parse_interpolation(a.interpolation, interp))
-    return fail("--interpolation: '" + a.interpolation + "' (expected linear or smooth)");
-  if (!a.video.empty() && !ffmpeg_available()) return fail(a.video + ": ffmpeg is not on PATH (use -o for PNG frames)");
+    return render_failure("--interpolation: '" + a.interpolation + "' (expected linear or smooth)");
+  if (!a.video.empty() && !ffmpeg_available()) return render_failure(a.video + ": ffmpeg is not on PATH (use -o for PNG frames)");
 
   AppState s;
   s.ui.auto_bind = false;
@@ -59,19 +59,19 @@ int run_render(const RenderArgs& a) {
   auto character = std::make_shared<Mesh>();
   auto cage = std::make_shared<Mesh>();
   Status st = load_scene(a.scene, *character, *cage);
-  if (!st) return fail(st.message);
+  if (!st) return render_failure(st.message);
   KeyframeTrack track;
   track.set_interpolation(interp);
   st = read_animation(a.anim, cage->V, track);
-  if (!st) return fail(st.message);
-  if (track.empty()) return fail(a.anim + ": no keyframes");
+  if (!st) return render_failure(st.message);
+  if (track.empty()) return render_failure(a.anim + ": no keyframes");
   const std::string mesh_name = a.scene.fbx.empty() ? a.scene.mesh : a.scene.fbx + "#Character";
   const std::string cage_name = a.scene.fbx.empty() ? a.scene.cage : a.scene.fbx + "#Cage";
-  if (!apply(s, ReplaceScene{character, mesh_name, cage, cage_name})) return fail("empty character or cage");
+  if (!apply(s, ReplaceScene{character, mesh_name, cage, cage_name})) return render_failure("empty character or cage");
   if (kind != CoordKind::None) {
     start_compute_weights(s, {kind});
     wait_for_weights(s);
-    if (!s.scene.binding) return fail("could not bind the character to the cage");
+    if (!s.scene.binding) return render_failure("could not bind the character to the cage");
   }
   s.ui.canvas_width = width;
   s.ui.canvas_height = height;
@@ -99,7 +99,7 @@ int run_render(const RenderArgs& a) {
   }
   FrameWriter writer;
   st = a.video.empty() ? writer.open_png_sequence(a.output) : writer.open_video(a.video, width, height, a.fps);
-  if (!st) return fail(st.message);
+  if (!st) return render_failure(st.message);
 
   const long frames = track.frame_count(a.fps);
   const bool tty = ::isatty(2);
@@ -118,7 +118,7 @@ int run_render(const RenderArgs& a) {
       st = writer.write(img);
       if (!st) {
         writer.cancel();
-        return fail(st.message);
+        return render_failure(st.message);
       }
       const int pct = static_cast<int>(100 * (k + 1) / frames);
       if (tty)
@@ -129,10 +129,10 @@ int run_render(const RenderArgs& a) {
     }
   } catch (const std::exception& e) {
     writer.cancel();
-    return fail(e.what());
+    return render_failure(e.what());
   }
   st = writer.finish();
-  if (!st) return fail(st.message);
+  if (!st) return render_failure(st.message);
   std::cout << "rendered " << frames << (frames == 1 ? " frame" : " frames") << " (" << width << "x" << height
             << ", " << a.fps << " fps) to " << (a.video.empty() ? a.output : a.video) << "\n";
   return 0;

@@ -183,7 +183,7 @@ Status export_animation_gltf(const Mesh& character, const Binding& binding, cons
   std::vector<tinygltf::Value> names;
   Eigen::MatrixXd C;
   for (size_t k = 0; k < K; ++k) {
-    if (!report(progress, double(k) / double(K))) return Status::error("cancelled");
+    if (!cagelab::report(progress, double(k) / double(K))) return Status::error("cancelled");
     track.sample(times[k], C);
     const Eigen::MatrixXd Vk = binding.deform(C);
     if (!Vk.allFinite())
@@ -257,7 +257,7 @@ Status export_animation_gltf(const Mesh& character, const Binding& binding, cons
   }
   model.animations.push_back(std::move(anim));
   model.buffers[0].name = "CageLab data";
-  if (!report(progress, 1.0)) return Status::error("cancelled");
+  if (!cagelab::report(progress, 1.0)) return Status::error("cancelled");
 
   const bool binary = ext == ".glb";
   tinygltf::TinyGLTF writer;

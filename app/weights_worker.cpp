@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "cagelab/binding.h"
-#include "cagelab/coords/harmonic.h"
+#include "app/coords_compute.h"
 
 namespace cagelab::app {
 
@@ -45,14 +44,14 @@ bool WeightsWorker::start(BindJob job) {
           if (kind == CoordKind::Harmonic) {
             // bind() leaves harmonic coordinates out; they come as plain weights.
             Eigen::MatrixXd W;
-            r.status = harmonic_coordinates(job.character->V, *job.cage, options.harmonic_grid, W, progress, job.threads);
+            r.status = compute_harmonic(job.character->V, *job.cage, options.harmonic_grid, W, progress, job.threads);
             if (r.status) {
               const std::vector<std::string> warnings = r.status.warnings;
               r.status = Binding::from_weights(*job.cage, kind, std::move(W), Eigen::MatrixXd(), *binding);
               r.status.warnings = warnings;
             }
           } else {
-            r.status = cagelab::bind(*job.character, *job.cage, kind, *binding, progress, options);
+            r.status = compute_binding(*job.character, *job.cage, kind, *binding, progress, options);
           }
         } catch (const std::exception& e) {
           r.status = Status::error(std::string("binding failed: ") + e.what());

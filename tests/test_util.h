@@ -1,10 +1,14 @@
 #pragma once
 // Helpers shared by the tests: where the datasets are, and how to skip without them.
 #include <sched.h>
+#include <stdlib.h>
 #include <sys/mount.h>
+
+#include <Eigen/Core>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,6 +29,31 @@ inline std::string slurp(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// A fresh folder under the system's temporary folder, removed with everything in it (read-only
+/// entries included) on destruction.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    std::string t = (std::filesystem::temp_directory_path() / "cagelab_test_XXXXXX").string();
+    REQUIRE(::mkdtemp(&t[0]) != nullptr);
+    path = t;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::permissions(path, std::filesystem::perms::owner_all, std::filesystem::perm_options::add, ec);
+    std::filesystem::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+/// Same shape and the same bits.
+inline bool bit_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
 }
 
 /// The names in a folder, sorted (to check that no temporary file is left behind).

@@ -59,12 +59,7 @@ std::string temp_path(const std::string& name) {
   return (dir / name).string();
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cagelab_test::slurp;
 
 }  // namespace
 

@@ -21,22 +21,9 @@ using cagelab::Status;
 using cagelab::write_file_atomically;
 namespace fs = std::filesystem;
 
-namespace {
+using cagelab_test::TempDir;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "cagelab_atomic_XXXXXX").string();
-    REQUIRE(::mkdtemp(&t[0]) != nullptr);
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+namespace {
 
 using cagelab_test::listing;
 using cagelab_test::slurp;

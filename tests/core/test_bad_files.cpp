@@ -18,6 +18,8 @@ using cagelab::Mesh;
 using cagelab::Status;
 namespace fs = std::filesystem;
 
+using cagelab_test::TempDir;
+
 namespace {
 
 /// What each message must contain, beyond the file name (files not listed: the file name only).
@@ -130,19 +132,6 @@ bool is_weights_sentinel(const cagelab::WeightsFile& w) {
 }
 
 bool starts_with(const std::string& s, const std::string& p) { return s.compare(0, p.size(), p) == 0; }
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "cagelab_bad_XXXXXX").string();
-    REQUIRE(::mkdtemp(&t[0]) != nullptr);
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 }  // namespace
 

@@ -111,7 +111,7 @@ std::string make_ply(const std::string& format, const std::string& vt, const std
   return h + d;
 }
 
-void check_tetra(const Mesh& m) {
+void check_ply_tetra(const Mesh& m) {
   REQUIRE(m.V.rows() == 4);
   REQUIRE(m.F.rows() == 4);
   for (int i = 0; i < 4; ++i) {
@@ -134,7 +134,7 @@ TEST_CASE("PLY: every format, vertex type, count and index type", "[io]") {
         Mesh m;
         Status s = ply_from(make_ply(f, vt, "uchar", "int", extras), m);
         REQUIRE(s.ok);
-        check_tetra(m);
+        check_ply_tetra(m);
       }
     }
     for (const auto& ct : itypes) {
@@ -143,12 +143,12 @@ TEST_CASE("PLY: every format, vertex type, count and index type", "[io]") {
         Mesh m;
         Status s = ply_from(make_ply(f, "float", ct, it, true), m);
         REQUIRE(s.ok);
-        check_tetra(m);
+        check_ply_tetra(m);
       }
     }
     Mesh m;
     REQUIRE(ply_from(make_ply(f, "double", "uchar", "int", false, "vertex_index"), m).ok);
-    check_tetra(m);
+    check_ply_tetra(m);
   }
 }
 
@@ -177,13 +177,13 @@ TEST_CASE("PLY: \\r\\n header lines are accepted", "[io]") {
   }
   Mesh m;
   REQUIRE(ply_from(crlf, m).ok);
-  check_tetra(m);
+  check_ply_tetra(m);
   std::string b = make_ply("binary_little_endian", "float", "uchar", "int", true);
   const size_t eh = b.find("end_header\n");
   b.replace(eh, 11, "end_header\r\n");
   Mesh mb;
   REQUIRE(ply_from(b, mb).ok);
-  check_tetra(mb);
+  check_ply_tetra(mb);
 }
 
 TEST_CASE("PLY: errors name the line or the element and byte offset; output unchanged", "[io]") {

@@ -17,21 +17,10 @@ using cagelab::Status;
 using cagelab::WeightsFile;
 namespace fs = std::filesystem;
 
-namespace {
+using cagelab_test::TempDir;
+using cagelab_test::bit_equal;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "cagelab_weights_XXXXXX").string();
-    REQUIRE(::mkdtemp(&t[0]) != nullptr);
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+namespace {
 
 Eigen::MatrixXd random_weights(unsigned seed, long rows, long cols) {
   std::mt19937_64 rng(seed);
@@ -51,11 +40,6 @@ Eigen::MatrixXd random_weights(unsigned seed, long rows, long cols) {
     W.data()[i] = d;
   }
   return W;
-}
-
-bool bit_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
 }
 
 WeightsFile sentinel() {

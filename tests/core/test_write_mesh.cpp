@@ -15,21 +15,10 @@ using cagelab::Mesh;
 using cagelab::Status;
 namespace fs = std::filesystem;
 
-namespace {
+using cagelab_test::TempDir;
+using cagelab_test::bit_equal;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "cagelab_write_XXXXXX").string();
-    REQUIRE(::mkdtemp(&t[0]) != nullptr);
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+namespace {
 
 /// Random doubles of every magnitude: raw bit patterns, tiny and huge exponents, subnormals, ±0.
 Mesh random_mesh(unsigned seed, long nv, long nf) {
@@ -67,11 +56,6 @@ Mesh random_mesh(unsigned seed, long nv, long nf) {
     for (int c = 0; c < 3; ++c) m.F(f, c) = idx(rng);
   m.polygon_count = nf;
   return m;
-}
-
-bool bit_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
 }
 
 }  // namespace

@@ -294,9 +294,10 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     const double n3 = s3a >= 0 ? rb + s3b : (s3b <= 0 ? ra - s3a : (rb + s3b) * (ra - s3a));
     const double q3 = s3a >= 0 ? ra + s3a : (s3b <= 0 ? rb - s3b : d3 * d3 + h2);
     const bool c1 = (s1a < 0) & (s1b > 0), c2 = (s2a < 0) & (s2b > 0), c3 = (s3a < 0) & (s3b > 0);
-    const double I1 = simd::log(std::max(n1, c1 ? fl2 : fl1) / std::max(q1, c1 ? fl2 : fl1));
-    const double I2 = simd::log(std::max(n2, c2 ? fl2 : fl1) / std::max(q2, c2 ? fl2 : fl1));
-    const double I3 = simd::log(std::max(n3, c3 ? fl2 : fl1) / std::max(q3, c3 ? fl2 : fl1));
+    double I1, I2, I3;
+    simd::log3(std::max(n1, c1 ? fl2 : fl1) / std::max(q1, c1 ? fl2 : fl1),
+               std::max(n2, c2 ? fl2 : fl1) / std::max(q2, c2 ? fl2 : fl1),
+               std::max(n3, c3 ? fl2 : fl1) / std::max(q3, c3 ? fl2 : fl1), I1, I2, I3);
     // Signed solid angle (van Oosterom & Strackee); +0 in the plane so that "on the face" means inside.
     const double det = A2[f] * h + 0.0;
     // det / den = tan(Ω/2) (van Oosterom & Strackee), with den written in the frame of the edge line
