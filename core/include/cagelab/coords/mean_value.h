@@ -30,6 +30,7 @@
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
+#include "corner_gather.h"
 #include "parallel_blocks.h"
 #include "simd_math.h"
 #include "store_columns.h"
@@ -44,9 +45,7 @@ struct MeanValueCage {
   std::vector<double> p[9];     ///< p[3k+d][f]: coordinate d of corner k of face f
   std::vector<double> n[3];     ///< (p2 − p1) × (p3 − p1), not normalised
   std::vector<int> corner[3];   ///< cage vertex of corner k of face f
-  /// The corners at each cage vertex, as indices k·#CF + f into the kernel's per-corner weights:
-  /// vertex j's are incident[incident_start[j] .. incident_start[j + 1]).
-  std::vector<int> incident_start, incident;
+  CornerGather corners;          ///< sums the per-corner weights into the cage vertices
   Eigen::MatrixXd C;            ///< #C×3
   Eigen::MatrixXi F;            ///< #CF×3
 
@@ -65,14 +64,7 @@ struct MeanValueCage {
       const Eigen::Vector3d N = (b - a).cross(c - a);
       for (int d = 0; d < 3; ++d) n[d][f] = N[d];
     }
-    incident_start.assign(static_cast<size_t>(nc + 1), 0);
-    for (long f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) ++incident_start[static_cast<size_t>(F(f, k)) + 1];
-    for (long j = 0; j < nc; ++j) incident_start[j + 1] += incident_start[j];
-    incident.resize(static_cast<size_t>(3 * nf));
-    std::vector<int> next(incident_start.begin(), incident_start.end() - 1);
-    for (int k = 0; k < 3; ++k)
-      for (long f = 0; f < nf; ++f) incident[static_cast<size_t>(next[F(f, k)]++)] = static_cast<int>(k * nf + f);
+    corners = CornerGather(F, nc);
   }
 };
 
@@ -335,18 +327,7 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
       w1[f] = wf[0], w2[f] = wf[1], w3[f] = wf[2];
     }
   }
-  // Each vertex gathers its corners' weights (w1, w2, w3 are consecutive in scratch): no scattered
-  // read-modify-write chains.
-  const int* start = cage.incident_start.data();
-  const int* corners = cage.incident.data();
-  double sum = 0;
-  for (long j = 0; j < nc; ++j) {
-    double acc = 0;
-    for (int i = start[j]; i < start[j + 1]; ++i) acc += scratch[corners[i]];
-    w[j] = acc;
-    sum += acc;
-  }
-  const double is = 1.0 / sum;
+  const double is = 1.0 / cage.corners.gather(scratch, w);  // w1, w2, w3 are consecutive in scratch
   for (long j = 0; j < nc; ++j) w[j] *= is;
 }
 
