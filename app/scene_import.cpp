@@ -642,11 +642,14 @@ void collect_collada_meshes(const XmlElement& e, std::vector<StoredPolygonMesh>&
       std::vector<int> all;
       for (const auto& p : ps) all.insert(all.end(), p.begin(), p.end());
       long long used = 0;
-      for (int sz : sizes) used += sz;
+      for (int sz : sizes) {
+        if (sz < 1) return;  // an empty (or negative) polygon: not a geometry to match against
+        used += sz;
+      }
       if (used * stride > static_cast<long long>(all.size())) return;
       for (long long k = 0; k < used; ++k) {
         v = all[static_cast<size_t>(k * stride + vertex_offset)];
-        if (v >= nv) return;
+        if (v < 0 || v >= nv) return;
         m.corners.push_back(static_cast<int>(v));
       }
       m.polygon_sizes.insert(m.polygon_sizes.end(), sizes.begin(), sizes.end());

@@ -361,6 +361,28 @@ TEST_CASE("Collada keeps the stored vertex order", "[io][app]") {
   CHECK(cg.polygon_count == 6);
 }
 
+TEST_CASE("Collada geometry with empty polygons or negative indices is not used to match vertices", "[io][app]") {
+  const auto document = [](const std::string& vcount, const std::string& p) {
+    return "<?xml version=\"1.0\"?><COLLADA><library_geometries><geometry id=\"g\"><mesh>"
+           "<source id=\"p\"><float_array id=\"pa\" count=\"12\">0 0 0 1 0 0 1 1 0 0 1 0</float_array></source>"
+           "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>"
+           "<polylist count=\"2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><vcount>" +
+           vcount + "</vcount><p>" + p + "</p></polylist></mesh></geometry></library_geometries></COLLADA>";
+  };
+  std::vector<StoredPolygonMesh> out;
+  REQUIRE(read_collada_polygon_meshes(document("3 3", "0 1 2 0 2 3"), "ok.dae", out).ok);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].polygon_sizes == std::vector<int>{3, 3});
+  for (const char* bad_vcount : {"3 0", "3 -3"}) {
+    out.clear();
+    REQUIRE(read_collada_polygon_meshes(document(bad_vcount, "0 1 2 0 2 3"), "bad.dae", out).ok);
+    CHECK(out.empty());
+  }
+  out.clear();
+  REQUIRE(read_collada_polygon_meshes(document("3 3", "0 1 2 0 -2 3"), "bad.dae", out).ok);
+  CHECK(out.empty());
+}
+
 TEST_CASE("corners the stored geometry cannot explain are re-welded in order of first use, with a warning",
           "[io][app]") {
   // Triangle strips are not followed by the stored-geometry reader: assimp's per-corner vertices are

@@ -88,6 +88,8 @@ const std::map<std::string, std::string> kExpect = {
     {"ply_binary_negative_index.ply", "): face index -1 out of range (4 vertices)"},
     {"ply_binary_face_two_vertices.ply", "ply_binary_face_two_vertices.ply: element 'face' 2 (byte offset "},
     {"ply_binary_negative_list_count.ply", "ply_binary_negative_list_count.ply: element 'face' 3 (byte offset "},
+    {"ply_element_without_properties.ply", "ply_element_without_properties.ply:7: element 'marker' has "
+                                           "1005555555555555 items but no properties"},
     {"weights_empty.txt", "weights_empty.txt: empty weights file"},
     {"weights_wrong_columns.txt", "weights_wrong_columns.txt:1: 5 values per line, expected 4 (one per cage vertex) "
                                   "or 8 (Green: 4 phi + 4 psi)"},

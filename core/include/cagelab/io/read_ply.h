@@ -64,6 +64,7 @@ struct PlyElement {
   std::string name;
   long long count = 0;
   std::vector<PlyProperty> props;
+  long line = 0;  ///< of its header line
 };
 
 enum class PlyFormat { Ascii, BinaryLE, BinaryBE };
@@ -181,6 +182,7 @@ inline Status parse_ply_data(const std::string& data, const std::string& name, M
       if (!t.next(en) || !t.next(cnt) || !parse_long(cnt, e.count) || e.count < 0)
         return Status::error_at(name, cur.line(), "malformed element line");
       e.name = std::string(en);
+      e.line = cur.line();
       elements.push_back(std::move(e));
     } else if (key == "property") {
       if (elements.empty()) return Status::error_at(name, cur.line(), "property before any element");
@@ -209,6 +211,11 @@ inline Status parse_ply_data(const std::string& data, const std::string& name, M
   }
   if (!have_end) return Status::error(name + ": missing end_header");
   if (!have_format) return Status::error(name + ": missing format line");
+  // Items without properties take no bytes: a huge count of them would only spin the readers.
+  for (const PlyElement& e : elements)
+    if (e.count > 0 && e.props.empty())
+      return Status::error_at(name, e.line, "element '" + e.name + "' has " + std::to_string(e.count) +
+                                                " items but no properties");
   const size_t data_start = cur.offset();
   const long data_line = cur.line() + 1;
 
