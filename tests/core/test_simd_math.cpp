@@ -61,22 +61,3 @@ TEST_CASE("log matches the standard function within 1 ulp", "[simd]") {
   CHECK(worst <= 1.0);
   CHECK(cagelab::simd::log(1.0) == 0.0);
 }
-
-TEST_CASE("three logarithms with one division agree with the standard one within 2 ulp", "[simd]") {
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> u(0.5, 2.0);
-  std::uniform_int_distribution<int> scale(-1000, 1000);
-  double worst = 0;
-  for (int i = 0; i < 1000000; ++i) {
-    double x[3], l[3];
-    for (int k = 0; k < 3; ++k) x[k] = std::ldexp(u(rng), (i + k) % 3 == 0 ? scale(rng) : 0);
-    cagelab::simd::log3(x[0], x[1], x[2], l[0], l[1], l[2]);
-    for (int k = 0; k < 3; ++k) worst = std::max(worst, ulps(l[k], std::log(x[k])));
-  }
-  CHECK(worst <= 2.0);
-  double a, b, c;
-  cagelab::simd::log3(1.0, 2.0, 0.5, a, b, c);
-  CHECK(a == 0.0);
-  CHECK(b == std::log(2.0));
-  CHECK(c == std::log(0.5));
-}

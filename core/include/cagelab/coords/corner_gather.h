@@ -1,7 +1,7 @@
 #pragma once
 /// Summing per-corner values of a triangle cage into per-vertex values.
 ///
-/// The kernels compute three values per face (one per corner) into three consecutive arrays of #CF
+/// A kernel computes three values per face (one per corner) into three consecutive arrays of #CF
 /// doubles. Adding them into the cage vertices face by face is a chain of scattered read-modify-writes
 /// that stalls on store forwarding; gathering each vertex's corners instead reads them and writes each
 /// vertex once.

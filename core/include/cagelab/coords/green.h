@@ -33,7 +33,6 @@
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
-#include "corner_gather.h"
 #include "parallel_blocks.h"
 #include "simd_math.h"
 #include "store_columns.h"
@@ -55,7 +54,6 @@ struct GreenCage {
   std::vector<double> H[3];       ///< height of the triangle over edge k (2·area / |e_k|)
   std::vector<double> tau[3];     ///< t_k · (corner k − start of edge k)
   std::vector<int> corner[3];
-  CornerGather corners;  ///< sums the per-corner φ terms into the cage vertices
   Eigen::MatrixXd C;
   Eigen::MatrixXi F;
 
@@ -97,7 +95,6 @@ struct GreenCage {
       floor1[f] = 1e-200 * lmax;
       floor2[f] = 1e-200 * lmax * lmax;
     }
-    corners = CornerGather(F, nc);
   }
 };
 
@@ -207,7 +204,7 @@ enum class GreenPointKind { Inside, Boundary, Outside };
 /// `psi`. `scratch` holds at least green_scratch_size(#CF) doubles. Points outside the cage or on it get the extension
 /// described at the top of this file.
 inline GreenPointKind green_point(const GreenCage& cage, const double* x, double* phi, double* psi, double* scratch) {
-  const long nf = cage.nf;
+  const long nf = cage.nf, nc = cage.nc;
   const double x0 = x[0], x1 = x[1], x2 = x[2];
   const double* __restrict P1x = cage.p[0].data();
   const double* __restrict P1y = cage.p[1].data();
@@ -297,10 +294,9 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     const double n3 = s3a >= 0 ? rb + s3b : (s3b <= 0 ? ra - s3a : (rb + s3b) * (ra - s3a));
     const double q3 = s3a >= 0 ? ra + s3a : (s3b <= 0 ? rb - s3b : d3 * d3 + h2);
     const bool c1 = (s1a < 0) & (s1b > 0), c2 = (s2a < 0) & (s2b > 0), c3 = (s3a < 0) & (s3b > 0);
-    double I1, I2, I3;
-    simd::log3(std::max(n1, c1 ? fl2 : fl1) / std::max(q1, c1 ? fl2 : fl1),
-               std::max(n2, c2 ? fl2 : fl1) / std::max(q2, c2 ? fl2 : fl1),
-               std::max(n3, c3 ? fl2 : fl1) / std::max(q3, c3 ? fl2 : fl1), I1, I2, I3);
+    const double I1 = simd::log(std::max(n1, c1 ? fl2 : fl1) / std::max(q1, c1 ? fl2 : fl1));
+    const double I2 = simd::log(std::max(n2, c2 ? fl2 : fl1) / std::max(q2, c2 ? fl2 : fl1));
+    const double I3 = simd::log(std::max(n3, c3 ? fl2 : fl1) / std::max(q3, c3 ? fl2 : fl1));
     // Signed solid angle (van Oosterom & Strackee); +0 in the plane so that "on the face" means inside.
     const double det = A2[f] * h + 0.0;
     // det / den = tan(Ω/2) (van Oosterom & Strackee), with den written in the frame of the edge line
@@ -361,10 +357,15 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     }
   }
 
-  cage.corners.gather(scratch, phi);  // o1, o2, o3 are consecutive in scratch
+  std::fill(phi, phi + nc, 0.0);
   const int* k1 = cage.corner[0].data();
   const int* k2 = cage.corner[1].data();
   const int* k3 = cage.corner[2].data();
+  for (long f = 0; f < nf; ++f) {
+    phi[k1[f]] += o1[f];
+    phi[k2[f]] += o2[f];
+    phi[k3[f]] += o3[f];
+  }
   const double w = omega_sum * inv4pi;  // 1 inside, 0 outside, in between on the cage
   const Eigen::Vector3d X(x0, x1, x2);
   // Per face, the solid-angle terms reproduce exactly (Ω_f / 4π)·x, whatever rounding Ω_f carries, so

@@ -11,10 +11,8 @@
 
 namespace cagelab::simd {
 
-namespace detail {
-
-/// fdlibm's log reduction: x = 2^k (1 + f) with 1 + f in [√½, √2); log x = finish(k, f, f / (2 + f)).
-inline void log_reduce(double x, double& k, double& f) {
+/// Natural logarithm of a positive normal double.
+inline double log(double x) {
   std::uint64_t bits;
   std::memcpy(&bits, &x, sizeof bits);
   std::int64_t e = static_cast<std::int64_t>((bits >> 52) & 0x7ff) - 1022;  // x = m·2^e, m in [1/2, 1)
@@ -24,49 +22,13 @@ inline void log_reduce(double x, double& k, double& f) {
   const bool low = m < 0.70710678118654752440;  // keep m in [√½, √2)
   m = low ? m + m : m;
   e = low ? e - 1 : e;
-  f = m - 1.0;
-  k = static_cast<double>(e);
-}
-
-inline double log_finish(double k, double f, double s) {
-  const double s2 = s * s, s4 = s2 * s2;
+  const double f = m - 1.0, k = static_cast<double>(e);
+  const double s = f / (2.0 + f), s2 = s * s, s4 = s2 * s2;
   const double t1 = s2 * (6.666666666666735130e-01 +
                           s4 * (2.857142874366239149e-01 + s4 * (1.818357216161805012e-01 + s4 * 1.479819860511658591e-01)));
   const double t2 = s4 * (3.999999999940941908e-01 + s4 * (2.222219843214978396e-01 + s4 * 1.531383769920937332e-01));
   const double R = t1 + t2, hfsq = 0.5 * f * f;
   return k * 6.93147180369123816490e-01 - ((hfsq - (s * (hfsq + R) + k * 1.90821492927058770002e-10)) - f);
-}
-
-/// a/x, b/y, c/z with one division (a few multiplications are cheaper than two divisions inside the Green
-/// kernel): for x, y, z ≥ 0 whose product neither
-/// overflows nor underflows, within 3 ulp.
-inline void divide3(double a, double x, double b, double y, double c, double z, double& ra, double& rb, double& rc) {
-  const double xy = x * y;
-  const double inv = 1.0 / (xy * z);
-  ra = a * (y * z * inv);
-  rb = b * (x * z * inv);
-  rc = c * (xy * inv);
-}
-
-}  // namespace detail
-
-/// Natural logarithm of a positive normal double.
-inline double log(double x) {
-  double k, f;
-  detail::log_reduce(x, k, f);
-  return detail::log_finish(k, f, f / (2.0 + f));
-}
-
-/// Three logarithms of positive normal doubles with one division instead of three; within 2 ulp.
-inline void log3(double x1, double x2, double x3, double& l1, double& l2, double& l3) {
-  double k1, k2, k3, f1, f2, f3, s1, s2, s3;
-  detail::log_reduce(x1, k1, f1);
-  detail::log_reduce(x2, k2, f2);
-  detail::log_reduce(x3, k3, f3);
-  detail::divide3(f1, 2.0 + f1, f2, 2.0 + f2, f3, 2.0 + f3, s1, s2, s3);  // 2 + f in [1.29, 2.42]
-  l1 = detail::log_finish(k1, f1, s1);
-  l2 = detail::log_finish(k2, f2, s2);
-  l3 = detail::log_finish(k3, f3, s3);
 }
 
 /// atan2(y, x) for y, x ≥ 0 (not both 0), in [0, π/2]: the first quadrant of atan2, a few operations
