@@ -171,7 +171,7 @@ int run_compare(const CompareArgs& a) {
   Mesh character, cage, pose;
   s = load_scene(a.scene, character, cage);
   if (!s) return fail(s);
-  for (const std::string& w : s.warnings) std::cerr << "cagelab: warning: " << w << "\n";
+  print_warnings(s);
   const bool has_pose = !a.pose.empty();
   if (has_pose) {
     s = read_mesh(a.pose, pose);
