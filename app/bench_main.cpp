@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "app/coords_compute.h"
+#include "app/memory_policy.h"
 #include "cagelab/io/read_mesh.h"
 
 using namespace cagelab;
@@ -164,6 +165,7 @@ bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int thre
   }
   if (pid == 0) {
     ::close(fd[0]);
+    app::release_freed_memory();  // the parent's freed heap pages: a new process would not have them
     BindOptions opt;
     opt.threads = threads;
     Binding b;
@@ -301,6 +303,7 @@ int run_csv(const std::string& mesh_path, const std::string& cage_path, const st
 }  // namespace
 
 int main(int argc, char** argv) {
+  app::keep_freed_memory_for_reuse();  // as the viewer does
   CLI::App app{"cagelab-bench: binding and deformation timings for mean value and Green coordinates"};
   std::string mesh, cage, coords = "mvc";
   int threads = 0, repeat = 0;

@@ -168,3 +168,31 @@ TEST_CASE("mean value: stable very close to vertices, edges, faces and face plan
     CHECK(worst <= 1e-12);
   }
 }
+
+TEST_CASE("corner gather: each cage vertex gets the sum of its corners' values", "[coords]") {
+  // A fan around vertex 0 (valence 11, far above its neighbours'), plus icosphere faces: groups of
+  // eight vertices with very different valences, and a vertex count that is not a multiple of eight.
+  Mesh ico = cagelab_test::icosphere(1);
+  const long n0 = ico.V.rows();
+  Eigen::MatrixXi F(ico.F.rows() + 11, 3);
+  F.topRows(ico.F.rows()) = ico.F;
+  for (int i = 0; i < 11; ++i) F.row(ico.F.rows() + i) << 0, 1 + i, 2 + i;
+  const long nc = n0 + 3;  // three vertices no face uses
+  const CornerGather gather(F, nc);
+  const long nf = F.rows();
+  REQUIRE(gather.value_count() == 3 * nf + 1);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> values(static_cast<size_t>(3 * nf + 1));
+  for (auto& v : values) v = u(rng);
+  values.back() = 0.0;
+  std::vector<double> expected(static_cast<size_t>(nc), 0.0), got(static_cast<size_t>(nc), -7.0);
+  double total = 0;
+  for (int k = 0; k < 3; ++k)
+    for (long f = 0; f < nf; ++f) expected[static_cast<size_t>(F(f, k))] += values[static_cast<size_t>(k * nf + f)];
+  for (double e : expected) total += e;
+  const double sum = gather.gather(values.data(), got.data());
+  for (long j = 0; j < nc; ++j) CHECK(got[static_cast<size_t>(j)] == Approx(expected[static_cast<size_t>(j)]).margin(1e-14));
+  CHECK(got[static_cast<size_t>(nc - 1)] == 0.0);
+  CHECK(sum == Approx(total).margin(1e-12));
+}

@@ -33,6 +33,7 @@
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
+#include "corner_gather.h"
 #include "parallel_blocks.h"
 #include "simd_math.h"
 #include "store_columns.h"
@@ -54,6 +55,7 @@ struct GreenCage {
   std::vector<double> H[3];       ///< height of the triangle over edge k (2·area / |e_k|)
   std::vector<double> tau[3];     ///< t_k · (corner k − start of edge k)
   std::vector<int> corner[3];
+  CornerGather corners;           ///< sums the per-corner φ terms into the cage vertices
   Eigen::MatrixXd C;
   Eigen::MatrixXi F;
 
@@ -95,6 +97,7 @@ struct GreenCage {
       floor1[f] = 1e-200 * lmax;
       floor2[f] = 1e-200 * lmax * lmax;
     }
+    corners = CornerGather(F, nc);
   }
 };
 
@@ -195,7 +198,7 @@ inline void face_terms_long_double(const GreenCage& cage, long f, const double* 
 }  // namespace green_detail
 
 /// Doubles of scratch space green_point needs for a cage of `nf` faces.
-inline long green_scratch_size(long nf) { return 4 * nf; }
+inline long green_scratch_size(long nf) { return 4 * nf + 1; }
 
 /// What green_point found out about one point.
 enum class GreenPointKind { Inside, Boundary, Outside };
@@ -204,7 +207,7 @@ enum class GreenPointKind { Inside, Boundary, Outside };
 /// `psi`. `scratch` holds at least green_scratch_size(#CF) doubles. Points outside the cage or on it get the extension
 /// described at the top of this file.
 inline GreenPointKind green_point(const GreenCage& cage, const double* x, double* phi, double* psi, double* scratch) {
-  const long nf = cage.nf, nc = cage.nc;
+  const long nf = cage.nf;
   const double x0 = x[0], x1 = x[1], x2 = x[2];
   const double* __restrict P1x = cage.p[0].data();
   const double* __restrict P1y = cage.p[1].data();
@@ -257,7 +260,7 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
   double* __restrict o1 = scratch;
   double* __restrict o2 = scratch + nf;
   double* __restrict o3 = scratch + 2 * nf;
-  double* __restrict OM = scratch + 3 * nf;
+  double* __restrict OM = scratch + 3 * nf + 1;  // scratch[3 nf] is the corner gather's zero
   double* __restrict ps = psi;
   constexpr double inv4pi = 1.0 / (4.0 * M_PI);
   double omega_sum = 0.0;
@@ -357,15 +360,11 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     }
   }
 
-  std::fill(phi, phi + nc, 0.0);
+  scratch[3 * nf] = 0.0;
+  cage.corners.gather(scratch, phi);  // o1, o2, o3 are consecutive in scratch
   const int* k1 = cage.corner[0].data();
   const int* k2 = cage.corner[1].data();
   const int* k3 = cage.corner[2].data();
-  for (long f = 0; f < nf; ++f) {
-    phi[k1[f]] += o1[f];
-    phi[k2[f]] += o2[f];
-    phi[k3[f]] += o3[f];
-  }
   const double w = omega_sum * inv4pi;  // 1 inside, 0 outside, in between on the cage
   const Eigen::Vector3d X(x0, x1, x2);
   // Per face, the solid-angle terms reproduce exactly (Ω_f / 4π)·x, whatever rounding Ω_f carries, so

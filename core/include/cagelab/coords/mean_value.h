@@ -166,14 +166,14 @@ inline void face_weights_long_double(const MeanValueCage& cage, long f, const do
     const int i = (k + 1) % 3, j = (k + 2) % 3;  // k+1 and k−1
     const R b = pos[i] ? (pos[j] ? -2 * D[k] : 2 * D[j]) : (pos[j] ? 2 * D[i] : 2 * s);
     const R num = b + se[i] * th[j] + se[j] * th[i];
-    w[k] = ok ? static_cast<double>(st[k] * num * d[i] * d[j] / detr) : 0.0;
+    w[k] = ok ? 0.25 * static_cast<double>(st[k] * num * d[i] * d[j] / detr) : 0.0;
   }
 }
 
 }  // namespace mvc_detail
 
 /// Doubles of scratch space mean_value_point needs for a cage of `nf` faces.
-inline long mean_value_scratch_size(long nf) { return 3 * nf; }
+inline long mean_value_scratch_size(long nf) { return 3 * nf + 1; }
 
 /// Mean value coordinates of one point x (3 doubles) with respect to the cage: writes #C weights
 /// summing to 1 into `w`. `scratch` holds at least mean_value_scratch_size(#CF) doubles.
@@ -208,28 +208,30 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     const double d2 = std::sqrt(bx * bx + by * by + bz * bz);
     const double d3 = std::sqrt(cx * cx + cy * cy + cz * cz);
     const double d12 = d1 * d2;
-    const double inv = 1.0 / (d12 * d3);
-    const double i1 = d2 * d3 * inv, i2 = d1 * d3 * inv, i3 = d12 * inv;
+    // Half the unit vectors u_k to the corners, so that |u_j ∓ u_k| / 2 needs no halving.
+    const double hinv = 0.5 / (d12 * d3);
+    const double i1 = d2 * d3 * hinv, i2 = d1 * d3 * hinv, i3 = d12 * hinv;
     const double u1x = ax * i1, u1y = ay * i1, u1z = az * i1;
     const double u2x = bx * i2, u2y = by * i2, u2z = bz * i2;
     const double u3x = cx * i3, u3y = cy * i3, u3z = cz * i3;
     // Side k is the arc opposite corner k: sin and cos of its half angle.
-    const double sa1 = 0.5 * std::sqrt((u2x - u3x) * (u2x - u3x) + (u2y - u3y) * (u2y - u3y) + (u2z - u3z) * (u2z - u3z));
-    const double ca1 = 0.5 * std::sqrt((u2x + u3x) * (u2x + u3x) + (u2y + u3y) * (u2y + u3y) + (u2z + u3z) * (u2z + u3z));
-    const double sa2 = 0.5 * std::sqrt((u3x - u1x) * (u3x - u1x) + (u3y - u1y) * (u3y - u1y) + (u3z - u1z) * (u3z - u1z));
-    const double ca2 = 0.5 * std::sqrt((u3x + u1x) * (u3x + u1x) + (u3y + u1y) * (u3y + u1y) + (u3z + u1z) * (u3z + u1z));
-    const double sa3 = 0.5 * std::sqrt((u1x - u2x) * (u1x - u2x) + (u1y - u2y) * (u1y - u2y) + (u1z - u2z) * (u1z - u2z));
-    const double ca3 = 0.5 * std::sqrt((u1x + u2x) * (u1x + u2x) + (u1y + u2y) * (u1y + u2y) + (u1z + u2z) * (u1z + u2z));
+    const double sa1 = std::sqrt((u2x - u3x) * (u2x - u3x) + (u2y - u3y) * (u2y - u3y) + (u2z - u3z) * (u2z - u3z));
+    const double ca1 = std::sqrt((u2x + u3x) * (u2x + u3x) + (u2y + u3y) * (u2y + u3y) + (u2z + u3z) * (u2z + u3z));
+    const double sa2 = std::sqrt((u3x - u1x) * (u3x - u1x) + (u3y - u1y) * (u3y - u1y) + (u3z - u1z) * (u3z - u1z));
+    const double ca2 = std::sqrt((u3x + u1x) * (u3x + u1x) + (u3y + u1y) * (u3y + u1y) + (u3z + u1z) * (u3z + u1z));
+    const double sa3 = std::sqrt((u1x - u2x) * (u1x - u2x) + (u1y - u2y) * (u1y - u2y) + (u1z - u2z) * (u1z - u2z));
+    const double ca3 = std::sqrt((u1x + u2x) * (u1x + u2x) + (u1y + u2y) * (u1y + u2y) + (u1z + u2z) * (u1z + u2z));
     amin = std::min(amin, std::min(std::min(std::min(sa1, ca1), std::min(sa2, ca2)), std::min(sa3, ca3)));
     // det[u1 u2 u3] from the unnormalised face normal and the nearest corner: accurate even for faces
     // seen edge-on and for points close to a corner (the three corners give the same value exactly).
     const double ea = Nx[f] * ax + Ny[f] * ay + Nz[f] * az, eb = Nx[f] * bx + Ny[f] * by + Nz[f] * bz;
     const double ec = Nx[f] * cx + Ny[f] * cy + Nz[f] * cz;
     const double detr = ((d1 <= d2) & (d1 <= d3)) ? ea : (d2 <= d3 ? eb : ec);
-    const double det = detr * inv;
+    const double hdet = detr * hinv;  // det[u1 u2 u3] / 2
     const double al1 = simd::atan2_first_quadrant(sa1, ca1), al2 = simd::atan2_first_quadrant(sa2, ca2);
     const double al3 = simd::atan2_first_quadrant(sa3, ca3);
-    const double st1 = 2.0 * sa1 * ca1, st2 = 2.0 * sa2 * ca2, st3 = 2.0 * sa3 * ca3;  // sin θ_k
+    // Factors of two are folded away below (exact: the weights are normalised at the end).
+    const double st1 = sa1 * ca1, st2 = sa2 * ca2, st3 = sa3 * ca3;  // sin θ_k / 2
     // sin(s), sin(s − θ_k) with s = al1 + al2 + al3, by the angle-sum formulas.
     const double q1 = sa1 * ca2 * ca3, q2 = ca1 * sa2 * ca3, q3 = ca1 * ca2 * sa3, q0 = sa1 * sa2 * sa3;
     double S0 = q1 + q2 + q3 - q0;
@@ -244,10 +246,10 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     const double others = mA ? hi01 * S2 * S3 : hi23 * S0 * S1;
     // One division for the three reciprocals this face needs.
     const double st123 = st1 * st2 * st3;
-    const double r = 1.0 / (4.0 * others * st123 * detr);
-    const double fixed = det * det * (st123 * detr) * r;
-    const double T = 4.0 * others * detr * r;     // 1 / (st1 st2 st3)
-    const double id = 4.0 * others * st123 * r;   // 1 / detr
+    const double r = 1.0 / (others * st123 * detr);
+    const double fixed = hdet * hdet * (st123 * detr) * r;  // det² / (4 others)
+    const double T = 0.5 * others * detr * r;    // 4 / (sin θ1 sin θ2 sin θ3)
+    const double id = others * st123 * r;        // 1 / detr
     const bool f0 = mA & m01, f1 = mA & !m01, f2 = (!mA) & m23, f3 = (!mA) & (!m23);
     S0 = f0 ? fixed : S0;
     S1 = f1 ? fixed : S1;
@@ -259,28 +261,27 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     D1 = (f1 & (D1 < 0.01)) ? dser : D1;
     D2 = (f2 & (D2 < 0.01)) ? dser : D2;
     D3 = (f3 & (D3 < 0.01)) ? dser : D3;
-    const double th1 = 2.0 * al1, th2 = 2.0 * al2, th3 = 2.0 * al3;
     // 1 − |c_k| with c_k the cosine of the spherical angle at corner k, and the sign of c_k.
     const double mk1 = S2 * S3, pk1 = S0 * S1;  // ∝ 1 − c1, 1 + c1
     const double mk2 = S3 * S1, pk2 = S0 * S2;
     const double mk3 = S1 * S2, pk3 = S0 * S3;
     const bool pos1 = mk1 <= pk1, pos2 = mk2 <= pk2, pos3 = mk3 <= pk3;
-    const double e1 = 2.0 * st1 * T * (pos1 ? mk1 : pk1);
-    const double e2 = 2.0 * st2 * T * (pos2 ? mk2 : pk2);
-    const double e3 = 2.0 * st3 * T * (pos3 ? mk3 : pk3);
+    const double e1 = st1 * T * (pos1 ? mk1 : pk1);
+    const double e2 = st2 * T * (pos2 ? mk2 : pk2);
+    const double e3 = st3 * T * (pos3 ? mk3 : pk3);
     const double se1 = pos1 ? e1 : -e1, se2 = pos2 ? e2 : -e2, se3 = pos3 ? e3 : -e3;
-    // θ_i − σ_{i+1}θ_{i−1} − σ_{i−1}θ_{i+1} in its cancellation-free form.
-    const double b1 = pos2 ? (pos3 ? -2.0 * D1 : 2.0 * D3) : (pos3 ? 2.0 * D2 : 2.0 * s);
-    const double b2 = pos3 ? (pos1 ? -2.0 * D2 : 2.0 * D1) : (pos1 ? 2.0 * D3 : 2.0 * s);
-    const double b3 = pos1 ? (pos2 ? -2.0 * D3 : 2.0 * D2) : (pos2 ? 2.0 * D1 : 2.0 * s);
-    const double n1 = b1 + se2 * th3 + se3 * th2;
-    const double n2 = b2 + se3 * th1 + se1 * th3;
-    const double n3 = b3 + se1 * th2 + se2 * th1;
+    // Half of θ_i − σ_{i+1}θ_{i−1} − σ_{i−1}θ_{i+1} in its cancellation-free form (θ_k = 2 al_k).
+    const double b1 = pos2 ? (pos3 ? -D1 : D3) : (pos3 ? D2 : s);
+    const double b2 = pos3 ? (pos1 ? -D2 : D1) : (pos1 ? D3 : s);
+    const double b3 = pos1 ? (pos2 ? -D3 : D2) : (pos2 ? D1 : s);
+    const double n1 = b1 + se2 * al3 + se3 * al2;
+    const double n2 = b2 + se3 * al1 + se1 * al3;
+    const double n3 = b3 + se1 * al2 + se2 * al1;
     const bool ok = (detr != 0.0) & (st123 > 0.0) & (others > 0.0);
     w1[f] = ok ? st1 * n1 * d2 * d3 * id : 0.0;
     w2[f] = ok ? st2 * n2 * d3 * d1 * id : 0.0;
     w3[f] = ok ? st3 * n3 * d1 * d2 * id : 0.0;
-    smax = std::max(smax, std::abs(det) <= 1e-12 ? s : 0.0);  // in the plane of this face, to rounding
+    smax = std::max(smax, std::abs(hdet) <= 0.5e-12 ? s : 0.0);  // in the plane of this face, to rounding
     dmin = std::min(dmin, std::min(d1, std::min(d2, d3)));
   }
 
@@ -327,6 +328,7 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
       w1[f] = wf[0], w2[f] = wf[1], w3[f] = wf[2];
     }
   }
+  scratch[3 * nf] = 0.0;  // the gather's padding
   const double is = 1.0 / cage.corners.gather(scratch, w);  // w1, w2, w3 are consecutive in scratch
   for (long j = 0; j < nc; ++j) w[j] *= is;
 }
