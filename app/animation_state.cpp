@@ -438,7 +438,7 @@ void step_recording(AppState& s, AnimationJob& j) {
   try {
     if (!j.canvas) {
       j.canvas = std::make_unique<render::Canvas>();
-      j.canvas->set_character(character_vertices(s), s.document.character->F);
+      j.canvas->set_character(character_vertices(s), s.document.character->F, s.scene.character_front);
       j.canvas->set_cage(s.document.cage_pose, s.document.cage->F);
       j.canvas->set_selection(s.ui.selected);
     }

@@ -26,6 +26,7 @@
 #include "cagelab/coord_kind.h"
 #include "cagelab/mesh.h"
 #include "render/camera.h"
+#include "render/front_face.h"
 #include "render/render_options.h"
 
 namespace cagelab {
@@ -67,6 +68,8 @@ struct Scene {
   std::shared_ptr<const Binding> binding;  ///< for document.coords, or null (no coords / not computed)
   std::unique_ptr<PosedCharacter> posed;   ///< follows document.cage_pose while `binding` is set
   CageReport cage_report;
+  render::FrontFace character_front = render::FrontFace::None;  ///< of document.character, for the canvases
+  std::weak_ptr<const Mesh> character_front_of;                  ///< the character character_front is for
   long vertices_outside = -1;  ///< character vertices outside the rest cage (-1: not checked)
   double cage_diagonal = 0.0;  ///< bounding-box diagonal of the rest cage
 };

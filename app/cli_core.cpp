@@ -52,7 +52,11 @@ int run_info(const InfoArgs& a) {
   }
   for (const std::string& f : a.files) {
     if (is_scene_file(f)) {
-      if (const int rc = print_scene_info(f, std::cout)) return rc;
+      SceneFile scene;
+      Status s = read_scene(f, scene);
+      if (!s) return fail(s);
+      print_warnings(s);
+      print_scene_info(f, scene, std::cout);
       continue;
     }
     Mesh m;

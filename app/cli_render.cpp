@@ -107,7 +107,7 @@ int run_render(const RenderArgs& a) {
   const std::uint64_t gesture = begin_gesture(s);  // the whole playback is one undo step
   try {
     render::Canvas canvas;
-    canvas.set_character(character_vertices(s), s.document.character->F);
+    canvas.set_character(character_vertices(s), s.document.character->F, s.scene.character_front);
     canvas.set_cage(s.document.cage_pose, s.document.cage->F);
     canvas.set_selection(s.ui.selected);
     for (long k = 0; k < frames; ++k) {

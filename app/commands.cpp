@@ -797,6 +797,11 @@ void refresh_scene(AppState& s) {
     sc.cage_report = CageReport{};
     sc.cage_diagonal = 0.0;
   }
+  if (sc.character_front_of.lock() != s.document.character) {
+    sc.character_front = s.has_character() ? render::character_front_face(s.document.character->V, s.document.character->F)
+                                           : render::FrontFace::None;
+    sc.character_front_of = s.document.character;
+  }
   sc.vertices_outside = -1;
   resize_selection(s);
   ++s.revisions.character_mesh;

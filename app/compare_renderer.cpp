@@ -46,9 +46,9 @@ void CompareRenderer::sync(const AppState& s, int k) {
   const Mesh* character = s.has_character() ? s.document.character.get() : nullptr;
   if (character != u.character || V.rows() != c.character_vertex_count()) {
     if (character)
-      c.set_character(V, character->F);
+      c.set_character(V, character->F, s.scene.character_front);
     else
-      c.set_character(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3));
+      c.set_character(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3), render::FrontFace::None);
     u.character = character;
     u.vertices = revision;
     u.values = 0;

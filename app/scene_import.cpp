@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
-#include <iostream>
+#include <ostream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -1106,14 +1106,7 @@ Status import_scene(const std::string& path, Mesh& character, Mesh& cage, const 
   return s;
 }
 
-int print_scene_info(const std::string& path, std::ostream& out) {
-  SceneFile scene;
-  Status s = read_scene(path, scene);
-  if (!s) {
-    std::cerr << "cagelab: " << s.message << "\n";
-    return 1;
-  }
-  for (const std::string& w : s.warnings) std::cerr << "cagelab: warning: " << w << "\n";
+void print_scene_info(const std::string& path, const SceneFile& scene, std::ostream& out) {
   out << path << ": " << scene.format << " scene, " << scene.nodes.size() << " nodes, " << scene.assimp_mesh_count
       << " meshes\n";
   out << "  nodes:\n";
@@ -1156,7 +1149,6 @@ int print_scene_info(const std::string& path, std::ostream& out) {
   } else {
     out << "  character and cage: not found by name (" << p.message << ")\n";
   }
-  return 0;
 }
 
 Status write_scene_file(const std::string& path, const Mesh& character, const Mesh& cage,

@@ -100,9 +100,9 @@ Status list_scene_meshes(const std::string& path, std::vector<SceneMeshInfo>& ou
 /// list_scene_meshes gives them for the user to pick.
 Status import_scene(const std::string& path, Mesh& character, Mesh& cage, const SceneChoice& choice = {});
 
-/// Prints the nodes, meshes and counts of a scene file and which entries would be the character and
-/// the cage. Returns 0, or 1 (after printing the message to stderr) when the file cannot be read.
-int print_scene_info(const std::string& path, std::ostream& out);
+/// Prints the nodes, meshes and counts of a scene read from `path` (read_scene) and which entries would
+/// be the character and the cage.
+void print_scene_info(const std::string& path, const SceneFile& scene, std::ostream& out);
 
 /// Writes a scene of two nodes, `Character` and `Cage` (or the names given), each holding its mesh,
 /// through assimp's exporter, atomically: .fbx as ASCII FBX 7.5 (assimp 5.2's binary FBX files are

@@ -129,7 +129,7 @@ int run_snapshot(const SnapshotOptions& o) {
   render::Image img;
   try {
     render::Canvas canvas;
-    canvas.set_character(V, s.document.character->F);
+    canvas.set_character(V, s.document.character->F, s.scene.character_front);
     canvas.set_cage(s.document.cage_pose, s.document.cage->F);
     canvas.set_selection(s.ui.selected);
     if (r.show_weights) {

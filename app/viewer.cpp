@@ -260,9 +260,9 @@ void Viewer::sync_canvas() {
   const double t0 = now_ms();
   bool bounds = false;
   if (rev.character_mesh != up.character_mesh) {
-    if (s.has_character()) canvas_->set_character(character_vertices(s), s.document.character->F);
+    if (s.has_character()) canvas_->set_character(character_vertices(s), s.document.character->F, s.scene.character_front);
     else
-      canvas_->set_character(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3));
+      canvas_->set_character(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3), render::FrontFace::None);
     up.character_mesh = rev.character_mesh;
     up.character_pose = rev.character_pose;
     up.weight_field = 0;

@@ -1,6 +1,5 @@
 #include "render/canvas.h"
 
-#include <cagelab/cage_check.h>
 
 #include <glm/gtc/type_ptr.hpp>
 #include <stdexcept>
@@ -48,7 +47,7 @@ Canvas::Canvas()
   glBindVertexArray(0);
 }
 
-void Canvas::set_character(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+void Canvas::set_character(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, FrontFace front) {
   flatten_positions(V, positions_);
   triangles_ = flatten_triangles(F);
   vertex_normals(positions_, triangles_, normals_);
@@ -60,12 +59,7 @@ void Canvas::set_character(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   character_index_count_ = static_cast<GLsizei>(triangles_.size());
   character_edge_index_count_ = static_cast<GLsizei>(edges.size());
   character_vertices_ = V.rows();
-  character_front_face_ = 0;
-  if (V.rows() > 0 && F.rows() > 0) {
-    const CageReport r = check_cage(Mesh{V, F});
-    if (r.closed && r.manifold && r.consistently_oriented && r.orientation != CageOrientation::Unknown)
-      character_front_face_ = r.orientation == CageOrientation::Outward ? GL_CCW : GL_CW;
-  }
+  character_front_face_ = front == FrontFace::CounterClockwise ? GL_CCW : front == FrontFace::Clockwise ? GL_CW : 0;
   set_character_values({});
 }
 

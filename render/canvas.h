@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "render/camera.h"
+#include "render/front_face.h"
 #include "render/gl_objects.h"
 #include "render/image.h"
 #include "render/render_options.h"
@@ -21,14 +22,16 @@ struct Viewport {
   int x = 0, y = 0, width = 1, height = 1;
 };
 
+
 class Canvas {
  public:
   Canvas();  ///< compiles the shaders; throws std::runtime_error if the driver cannot
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
 
-  /// New character topology and positions (#V×3, #F×3).
-  void set_character(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+  /// New character topology and positions (#V×3, #F×3), with its character_front_face (back faces
+  /// are culled only when it is not None).
+  void set_character(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, FrontFace front);
   /// New positions for the same #V (a pose): uploads positions and recomputed normals only.
   void update_character(const Eigen::MatrixXd& V);
   /// One scalar per character vertex for the weight view (size #V), or empty to clear.

@@ -451,8 +451,8 @@ TEST_CASE("files assimp rejects fail with the file's name and change nothing", "
   s = load_scene(in, ch, cg);
   CHECK_FALSE(s.ok);
   CHECK(ch.V == ch0.V);
-  std::ostringstream info;
-  CHECK(print_scene_info(path, info) != 0);
+  SceneFile scene;
+  CHECK_FALSE(read_scene(path, scene).ok);
 }
 
 TEST_CASE("name rules: exact, any case, contains cage, largest other mesh, choice by index", "[io][app]") {
@@ -573,8 +573,10 @@ TEST_CASE("print_scene_info lists nodes, meshes and the picks", "[io][app]") {
   TempDir dir;
   write_test_scene(dir / "i.glb", "glb2",
                    {{"Rig", -1, {}, {}}, {"Character", 0, {}, {tetra(1, 0)}}, {"Cage", -1, {}, {quad_cube(3)}}});
+  SceneFile scene;
+  REQUIRE(read_scene(dir / "i.glb", scene).ok);
   std::ostringstream out;
-  REQUIRE(print_scene_info(dir / "i.glb", out) == 0);
+  print_scene_info(dir / "i.glb", scene, out);
   const std::string text = out.str();
   INFO(text);
   CHECK(text.find("Rig") != std::string::npos);

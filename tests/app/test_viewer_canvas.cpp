@@ -29,7 +29,7 @@ bool near_colour(Rgb c, const std::array<float, 3>& want, int tolerance) {
 
 /// Renders the state's scene like the viewer does.
 render::Image render_state(render::Canvas& canvas, AppState& s, bool values) {
-  canvas.set_character(character_vertices(s), s.document.character->F);
+  canvas.set_character(character_vertices(s), s.document.character->F, s.scene.character_front);
   canvas.set_cage(s.document.cage_pose, s.document.cage->F);
   canvas.set_selection(s.ui.selected);
   if (values) canvas.set_character_values(weight_field(s));
@@ -195,7 +195,7 @@ TEST_CASE("back faces are culled only where that cannot change the picture", "[a
   // The same character with every face turned inward: the other winding is culled instead.
   Mesh inward = *s.document.character;
   flip_orientation(inward);
-  canvas.set_character(character_vertices(s), inward.F);
+  canvas.set_character(character_vertices(s), inward.F, render::character_front_face(inward.V, inward.F));
   REQUIRE(canvas.character_cullable());
   render::RenderOptions o = s.view.render;
   const render::Image inward_culled = canvas.render_image(s.view.camera, o, s.ui.canvas_width, s.ui.canvas_height);
@@ -214,7 +214,7 @@ TEST_CASE("back faces are culled only where that cannot change the picture", "[a
   REQUIRE(keep.size() > 100);
   Eigen::MatrixXi open(static_cast<Eigen::Index>(keep.size()), 3);
   for (size_t i = 0; i < keep.size(); ++i) open.row(static_cast<Eigen::Index>(i)) = F.row(keep[i]);
-  canvas.set_character(V, open);
+  canvas.set_character(V, open, render::character_front_face(V, open));
   CHECK_FALSE(canvas.character_cullable());
   const render::Image open_img = canvas.render_image(s.view.camera, o, s.ui.canvas_width, s.ui.canvas_height);
   CHECK(character_pixels(open_img) > character_pixels(culled) / 2);

@@ -48,8 +48,8 @@ struct GreenCage {
   std::vector<double> n[3];       ///< unit outward normal
   std::vector<double> t[9];       ///< unit tangent of edge k (opposite corner k, from corner k+1 to k+2): t[3k+d]
   std::vector<double> m[9];       ///< in-plane outward normal of edge k: t_k × n
-  std::vector<double> g[3];       ///< |e_k| / (2·area)
-  std::vector<double> M[6];       ///< g_j (m_j·m_k) for (j,k) = (0,1) (0,2) (1,0) (1,2) (2,0) (2,1)
+  std::vector<double> g[3];       ///< |e_k| / (2·area) / (4π)
+  std::vector<double> M[6];       ///< g_j (m_j·m_k) (with g's 1/(4π)) for (j,k) = (0,1) (0,2) (1,0) (1,2) (2,0) (2,1)
   std::vector<double> two_area;   ///< 2·area
   std::vector<double> floor1, floor2;  ///< underflow guards ~1e-200 of the face size (lengths, lengths²)
   std::vector<double> H[3];       ///< height of the triangle over edge k (2·area / |e_k|)
@@ -93,6 +93,7 @@ struct GreenCage {
       }
       for (int d = 0; d < 3; ++d) n[d][f] = nn[d];
       const int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
+      for (int k = 0; k < 3; ++k) g[k][f] *= 1.0 / (4.0 * M_PI);  // the kernel's φ terms carry 1/(4π)
       for (int i = 0; i < 6; ++i) M[i][f] = g[pairs[i][0]][f] * mk[pairs[i][0]].dot(mk[pairs[i][1]]);
       floor1[f] = 1e-200 * lmax;
       floor2[f] = 1e-200 * lmax * lmax;
@@ -325,9 +326,9 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     OM[f] = omega;
     near_edge = std::max(near_edge, rho2 < 1e-8 * rs * re ? 1.0 : 0.0);
     ps[f] = inv4pi * (d1 * I1 + d2 * I2 + d3 * I3 - h * omega);
-    o1[f] = inv4pi * (G1[f] * (d1 * omega + h * I1) + h * (M12[f] * I2 + M13[f] * I3));
-    o2[f] = inv4pi * (G2[f] * (d2 * omega + h * I2) + h * (M21[f] * I1 + M23[f] * I3));
-    o3[f] = inv4pi * (G3[f] * (d3 * omega + h * I3) + h * (M31[f] * I1 + M32[f] * I2));
+    o1[f] = G1[f] * (d1 * omega + h * I1) + h * (M12[f] * I2 + M13[f] * I3);
+    o2[f] = G2[f] * (d2 * omega + h * I2) + h * (M21[f] * I1 + M23[f] * I3);
+    o3[f] = G3[f] * (d3 * omega + h * I3) + h * (M31[f] * I1 + M32[f] * I2);
   }
 
   // Within 1e-4 (relative) of an edge's line, redo those few faces in long double.
