@@ -124,6 +124,25 @@ Eigen::MatrixXd random_pose(const Mesh& cage, unsigned seed) {
   return P;
 }
 
+/// One bind into `out`: its status, wall seconds, process CPU seconds (all threads) and kernel seconds.
+struct BindSample {
+  Status status;
+  double seconds = 0, cpu = 0, system = 0;
+};
+
+BindSample bind_once(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, Binding& out) {
+  BindOptions opt;
+  opt.threads = threads;
+  BindSample r;
+  const auto t0 = Clock::now();
+  const double c0 = cpu_seconds(), k0 = system_seconds();
+  r.status = app::compute_binding(character, cage, kind, out, {}, opt);
+  r.seconds = seconds_since(t0);
+  r.cpu = cpu_seconds() - c0;
+  r.system = system_seconds() - k0;
+  return r;
+}
+
 struct BindTimes {
   std::vector<double> seconds;  // [0] is the first bind of this scene
   std::vector<double> cpu;      // process CPU seconds of each bind (all threads)
@@ -134,16 +153,13 @@ struct BindTimes {
 BindTimes time_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, int repeat,
                     Binding* keep = nullptr) {
   BindTimes t;
-  BindOptions opt;
-  opt.threads = threads;
   for (int r = 0; r < repeat; ++r) {
     Binding b;
-    const auto t0 = Clock::now();
-    const double c0 = cpu_seconds(), k0 = system_seconds();
-    t.status = app::compute_binding(character, cage, kind, b, {}, opt);
-    t.seconds.push_back(seconds_since(t0));
-    t.cpu.push_back(cpu_seconds() - c0);
-    t.system.push_back(system_seconds() - k0);
+    const BindSample one = bind_once(character, cage, kind, threads, b);
+    t.status = one.status;
+    t.seconds.push_back(one.seconds);
+    t.cpu.push_back(one.cpu);
+    t.system.push_back(one.system);
     if (!t.status) return t;
     if (keep && r == repeat - 1) *keep = std::move(b);
   }
@@ -166,13 +182,9 @@ bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int thre
   if (pid == 0) {
     ::close(fd[0]);
     app::release_freed_memory();  // the parent's freed heap pages: a new process would not have them
-    BindOptions opt;
-    opt.threads = threads;
     Binding b;
-    const auto t0 = Clock::now();
-    const double k0 = system_seconds();
-    const Status st = app::compute_binding(character, cage, kind, b, {}, opt);
-    const double r[2] = {st ? seconds_since(t0) : -1.0, system_seconds() - k0};
+    const BindSample one = bind_once(character, cage, kind, threads, b);
+    const double r[2] = {one.status ? one.seconds : -1.0, one.system};
     const bool sent = ::write(fd[1], r, sizeof r) == static_cast<ssize_t>(sizeof r);
     ::_exit(sent ? 0 : 1);
   }
@@ -282,15 +294,11 @@ int run_csv(const std::string& mesh_path, const std::string& cage_path, const st
     return std::fprintf(stderr, "cagelab-bench: --coords must be mvc or green, not '%s'\n", coords.c_str()), 1;
   const int nt = resolve_thread_count(threads);
   std::printf("coords,vertices,cage_vertices,cage_faces,threads,run,cold,seconds,ns_per_pair,cpu_seconds,cpu_ns_per_pair,peak_mb\n");
-  BindOptions opt;
-  opt.threads = nt;
   for (int r = 0; r < repeat; ++r) {
     Binding b;
-    const auto t0 = Clock::now();
-    const double c0 = cpu_seconds();
-    s = app::compute_binding(character, cage, kind, b, {}, opt);
-    const double sec = seconds_since(t0), cpu = cpu_seconds() - c0;
-    if (!s) return std::fprintf(stderr, "cagelab-bench: %s\n", s.message.c_str()), 1;
+    const BindSample one = bind_once(character, cage, kind, nt, b);
+    const double sec = one.seconds, cpu = one.cpu;
+    if (!one.status) return std::fprintf(stderr, "cagelab-bench: %s\n", one.status.message.c_str()), 1;
     std::printf("%s,%ld,%ld,%ld,%d,%d,%d,%.6f,%.3f,%.6f,%.3f,%.0f\n", coord_kind_name(kind), character.vertex_count(),
                 cage.vertex_count(), cage.face_count(), nt, r, r == 0 ? 1 : 0, sec,
                 ns_per_pair(sec, nt, character.vertex_count(), cage.face_count()), cpu,
