@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <limits>
 #include <random>
 #include <thread>
@@ -235,4 +236,39 @@ TEST_CASE("Green deformation follows a similarity of the cage", "[coords][deform
   for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   pose.move_handles(all, P);
   CHECK(max_row_distance(pose.vertices(), expected) <= 1e-6 * k * bbox_diagonal(cage.V));
+}
+
+TEST_CASE("parallel blocks: every block runs once, claimed in runs, and cancelling stops the rest", "[binding]") {
+  for (long per_claim : {1L, 3L, 16L, 1000L}) {
+    for (long n : {0L, 1L, 31L, 32L, 33L, 1000L}) {
+      std::vector<std::atomic<int>> runs(static_cast<size_t>(n));
+      for (auto& r : runs) r.store(0);
+      std::atomic<long> calls{0};
+      const bool done = parallel_blocks(
+          n, 32, 2, Progress{},
+          [&](long b, long e, int) {
+            CHECK(b % 32 == 0);
+            CHECK(e - b <= 32);
+            CHECK(e <= n);
+            for (long i = b; i < e; ++i) ++runs[static_cast<size_t>(i)];
+            ++calls;
+          },
+          per_claim);
+      CHECK(done);
+      CHECK(calls == (n + 31) / 32);
+      for (long i = 0; i < n; ++i) CHECK(runs[static_cast<size_t>(i)] == 1);
+    }
+  }
+  // The calling thread reports progress between its claims; a false return stops the rest.
+  std::atomic<long> calls{0};
+  int reports = 0;
+  const bool done = parallel_blocks(
+      100000, 32, 1, [&](double) { return ++reports < 2; }, [&](long, long, int) {
+        ++calls;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      },
+      4);
+  CHECK_FALSE(done);
+  CHECK(calls < 100000 / 32);
+  CHECK(calls % 4 == 0);  // whole claims only
 }

@@ -472,7 +472,7 @@ inline Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd&
     boundary += bnd_here;
     store_block_columns(rphi, e - b, nc, phi_out.data(), nv, b);
     store_block_columns(rpsi, e - b, nf, psi_out.data(), nv, b);
-  });
+  }, kBlocksPerClaim);
   if (!done) return Status::error("cancelled");
   Phi.swap(phi_out);
   Psi.swap(psi_out);

@@ -358,7 +358,7 @@ inline Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::Matr
       mean_value_point(cage, x, rows + (v - b) * nc, buf.data());
     }
     store_block_columns(rows, e - b, nc, out.data(), nv, b);
-  });
+  }, kBlocksPerClaim);
   if (!done) return Status::error("cancelled");
   W.swap(out);
   return Status::success();

@@ -13,6 +13,9 @@
 
 namespace cagelab {
 
+/// Blocks of 32 rows a coordinate kernel's worker claims at a time (see parallel_blocks).
+inline constexpr long kBlocksPerClaim = 16;
+
 /// Number of worker threads for a request: `requested` when positive, else every hardware thread.
 inline int resolve_thread_count(int requested) {
   if (requested > 0) return requested;
@@ -21,24 +24,28 @@ inline int resolve_thread_count(int requested) {
 }
 
 /// Calls `fn(begin, end, worker)` for consecutive blocks [begin, end) of at most `block` items covering
-/// [0, n), on `threads` threads (worker 0 is the calling thread). Returns false when `progress`
-/// cancelled; the blocks already started are finished, the others never run.
+/// [0, n), on `threads` threads (worker 0 is the calling thread). A worker claims `per_claim`
+/// consecutive blocks at a time: fewer places where two threads write next to each other (a block's
+/// last rows and the next block's first rows of a column-major result share cache lines). Returns
+/// false when `progress` cancelled; the blocks already claimed are finished, the others never run.
 template <class Fn>
-bool parallel_blocks(long n, long block, int threads, const Progress& progress, Fn&& fn) {
+bool parallel_blocks(long n, long block, int threads, const Progress& progress, Fn&& fn, long per_claim = 1) {
   if (n <= 0) return report(progress, 1.0);
   block = std::max(1L, block);
+  per_claim = std::max(1L, per_claim);
   const long nblocks = (n + block - 1) / block;
-  threads = static_cast<int>(std::max(1L, std::min<long>(resolve_thread_count(threads), nblocks)));
+  const long nclaims = (nblocks + per_claim - 1) / per_claim;
+  threads = static_cast<int>(std::max(1L, std::min<long>(resolve_thread_count(threads), nclaims)));
   std::atomic<long> next{0};
   std::atomic<long> done{0};
   std::atomic<bool> cancel{false};
 
   auto work_one = [&](int worker) -> bool {
-    const long b = next.fetch_add(1, std::memory_order_relaxed);
-    if (b >= nblocks) return false;
-    const long begin = b * block;
-    fn(begin, std::min(n, begin + block), worker);
-    done.fetch_add(1, std::memory_order_relaxed);
+    const long c = next.fetch_add(1, std::memory_order_relaxed);
+    if (c >= nclaims) return false;
+    const long b0 = c * per_claim, b1 = std::min(nblocks, b0 + per_claim);
+    for (long b = b0; b < b1; ++b) fn(b * block, std::min(n, (b + 1) * block), worker);
+    done.fetch_add(b1 - b0, std::memory_order_relaxed);
     return true;
   };
 
