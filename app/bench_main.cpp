@@ -242,7 +242,7 @@ void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
                       verdict(cold - wb <= 0.2));
       }
     }
-    std::printf("\n        CPU time: %.2f ns/pair (best warm; independent of other load on the machine)", ns_cpu);
+    std::printf("\n        CPU time: %.2f ns/pair (best warm; the threads' CPU seconds, so waiting for a core does not count)", ns_cpu);
     if (targets) std::printf("  [<= %.0f ns: %s]", ns_target, verdict(ns_cpu <= ns_target));
     std::printf("\n");
     if (!t.status.warnings.empty()) std::printf("        (%s)\n", t.status.warnings.front().c_str());
