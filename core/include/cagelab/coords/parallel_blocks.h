@@ -24,18 +24,20 @@ inline int resolve_thread_count(int requested) {
 }
 
 /// Calls `fn(begin, end, worker)` for consecutive blocks [begin, end) of at most `block` items covering
-/// [0, n), on `threads` threads (worker 0 is the calling thread). A worker claims `per_claim`
+/// [0, n), on `threads` threads (worker 0 is the calling thread). A worker claims up to `per_claim`
 /// consecutive blocks at a time: fewer places where two threads write next to each other (a block's
-/// last rows and the next block's first rows of a column-major result share cache lines). Returns
-/// false when `progress` cancelled; the blocks already claimed are finished, the others never run.
+/// last rows and the next block's first rows of a column-major result share cache lines). Claims are
+/// kept small enough that every thread gets at least 32 of them, so that the threads still finish
+/// together. Returns false when `progress` cancelled; the blocks already claimed are finished, the
+/// others never run.
 template <class Fn>
 bool parallel_blocks(long n, long block, int threads, const Progress& progress, Fn&& fn, long per_claim = 1) {
   if (n <= 0) return report(progress, 1.0);
   block = std::max(1L, block);
-  per_claim = std::max(1L, per_claim);
   const long nblocks = (n + block - 1) / block;
+  threads = static_cast<int>(std::max(1L, std::min<long>(resolve_thread_count(threads), nblocks)));
+  per_claim = std::max(1L, std::min(per_claim, nblocks / (32L * threads)));
   const long nclaims = (nblocks + per_claim - 1) / per_claim;
-  threads = static_cast<int>(std::max(1L, std::min<long>(resolve_thread_count(threads), nclaims)));
   std::atomic<long> next{0};
   std::atomic<long> done{0};
   std::atomic<bool> cancel{false};
