@@ -1,5 +1,7 @@
 #include "app/compare_view.h"
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 #include <imgui.h>
 
 #include <algorithm>
@@ -157,6 +159,7 @@ bool second_cage_mouse(AppState& s, double mx, double my) {
   if (!io.KeyShift) std::fill(c.second.selected.begin(), c.second.selected.end(), 0);
   c.second.selected[static_cast<size_t>(k)] = 1;
   ++c.second.revision;
+  push_second_undo(s);
   c.second_drag = true;
   c.second_last_x = mx;
   c.second_last_y = my;
@@ -396,8 +399,15 @@ void handle_compare_input(AppState& s, double mx, double my) {
   const int k = comparing(s) ? c.active_view : 0;
   const bool own_camera = k > 0 && !c.link_cameras;
   if (own_camera) std::swap(s.view.camera, c.views[static_cast<size_t>(k)].camera);
-  handle_shortcuts(s);
-  if (view_uses_second_cage(s, k) && comparing(s)) {
+  const bool second = view_uses_second_cage(s, k) && comparing(s);
+  // In a Second cage view, undo and redo act on the second cage's pose.
+  const ImGuiIO& io = ImGui::GetIO();
+  if (second && !io.WantCaptureKeyboard && io.KeyCtrl && !c.second_drag) {
+    if (ImGui::IsKeyPressed(GLFW_KEY_Z)) io.KeyShift ? redo_second_pose(s) : undo_second_pose(s);
+    if (ImGui::IsKeyPressed(GLFW_KEY_Y)) redo_second_pose(s);
+  }
+  handle_shortcuts(s, !second);
+  if (second) {
     if (!second_cage_mouse(s, mx, my)) {
       // Anything but a handle: the camera (the document's handles are not in this view).
       const Mode mode = s.ui.mode;
@@ -423,6 +433,8 @@ bool load_second_cage(AppState& s, const std::string& path) {
   c.path = path;
   c.pose = m->V;
   c.selected.assign(static_cast<size_t>(m->vertex_count()), 0);
+  c.undo_poses.clear();
+  c.redo_poses.clear();
   ++c.revision;
   s.compare.mode = CompareMode::SecondCage;
   if (!comparing(s)) s.compare.layout = CompareLayout::Two;
@@ -433,9 +445,44 @@ bool load_second_cage(AppState& s, const std::string& path) {
 
 void reset_second_pose(AppState& s) {
   SecondCage& c = s.compare.second;
-  if (!c.mesh) return;
+  if (!c.mesh || c.pose == c.mesh->V) return;
+  push_second_undo(s);
   c.pose = c.mesh->V;
   ++c.revision;
+}
+
+void push_second_undo(AppState& s) {
+  SecondCage& c = s.compare.second;
+  if (!c.mesh) return;
+  c.undo_poses.push_back(c.pose);
+  if (c.undo_poses.size() > SecondCage::kUndoDepth) c.undo_poses.erase(c.undo_poses.begin());
+  c.redo_poses.clear();
+}
+
+namespace {
+
+/// Moves the newest pose of `from` into the second cage, its current pose onto `to`.
+bool step_second_pose(SecondCage& c, std::vector<Eigen::MatrixXd>& from, std::vector<Eigen::MatrixXd>& to) {
+  // A click that moved nothing left an equal pose behind: skip those.
+  while (!from.empty() && from.back() == c.pose) from.pop_back();
+  if (!c.mesh || from.empty()) return false;
+  to.push_back(std::move(c.pose));
+  c.pose = std::move(from.back());
+  from.pop_back();
+  ++c.revision;
+  return true;
+}
+
+}  // namespace
+
+bool undo_second_pose(AppState& s) {
+  SecondCage& c = s.compare.second;
+  return step_second_pose(c, c.undo_poses, c.redo_poses);
+}
+
+bool redo_second_pose(AppState& s) {
+  SecondCage& c = s.compare.second;
+  return step_second_pose(c, c.redo_poses, c.undo_poses);
 }
 
 void translate_second_selection(AppState& s, const Eigen::RowVector3d& d) {

@@ -63,13 +63,16 @@ struct ComparePose {
   bool used = false;           ///< needed in the last update (the others are dropped)
 };
 
-/// The cage of the Second cage mode: its own rest mesh, pose and selection (not undone).
+/// The cage of the Second cage mode: its own rest mesh, pose and selection, and an undo history of
+/// its poses apart from the document's (Ctrl+Z in a Second cage view undoes its last drag).
 struct SecondCage {
+  static constexpr size_t kUndoDepth = 200;
   std::shared_ptr<const Mesh> mesh;
   std::string path;
   Eigen::MatrixXd pose;  ///< #C×3
   std::vector<std::uint8_t> selected;
   std::uint64_t revision = 1;  ///< pose or selection changed
+  std::vector<Eigen::MatrixXd> undo_poses, redo_poses;  ///< poses before each drag / rest, newest last
 };
 
 /// One row of the Metrics window: the numbers of `cagelab compare` for one binding.
@@ -172,6 +175,11 @@ void set_link_cameras(AppState& s, bool linked);
 /// Reads a cage for the Second cage mode (pose at rest, nothing selected) and binds it in the background.
 bool load_second_cage(AppState& s, const std::string& path);
 void reset_second_pose(AppState& s);
+/// Remembers the second cage's pose before a change (a drag, the rest pose), for undo_second_pose.
+void push_second_undo(AppState& s);
+/// Undo / redo of the second cage's pose; false when there is nothing to undo / redo.
+bool undo_second_pose(AppState& s);
+bool redo_second_pose(AppState& s);
 /// Moves the selected handles of the second cage by d (world units).
 void translate_second_selection(AppState& s, const Eigen::RowVector3d& d);
 

@@ -81,19 +81,19 @@ bool deform_wheel(AppState& s, double notches, int axis, std::uint64_t gesture) 
   return apply(s, cmd, gesture);
 }
 
-void handle_shortcuts(AppState& s) {
+void handle_shortcuts(AppState& s, bool document_undo) {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantCaptureKeyboard) return;
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
   // During a drag, keys are constraints (Ctrl held + Z is "deform about Z", not undo).
   if (s.ui.drag.active) return;
   if (ctrl) {
-    if (pressed(GLFW_KEY_Z)) {
+    if (document_undo && pressed(GLFW_KEY_Z)) {
       if (shift) redo(s);
       else
         undo(s);
     }
-    if (pressed(GLFW_KEY_Y)) redo(s);
+    if (document_undo && pressed(GLFW_KEY_Y)) redo(s);
     if (pressed(GLFW_KEY_A)) select_all(s);
     if (pressed(GLFW_KEY_O)) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCharacter});
     if (pressed(GLFW_KEY_N)) request(s, {PendingAction::Kind::New});

@@ -8,8 +8,9 @@ namespace cagelab::app {
 /// The mode in effect: Shift held selects, Alt deselects, Ctrl deforms, from any mode.
 Mode effective_mode(const AppState& s, bool shift, bool alt, bool ctrl);
 
-/// Keyboard shortcuts (modes, F, P, W, V, undo / redo, selection, files).
-void handle_shortcuts(AppState& s);
+/// Keyboard shortcuts (modes, F, P, W, V, undo / redo, selection, files); `document_undo` false
+/// leaves Ctrl+Z / Ctrl+Y to the caller.
+void handle_shortcuts(AppState& s, bool document_undo = true);
 
 /// Mouse on the canvas: camera, click and rectangle selection, deformation drags, the wheel, the
 /// weight probe. `mouse_x`, `mouse_y`: framebuffer pixels from the canvas's top-left corner.

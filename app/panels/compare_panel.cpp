@@ -167,12 +167,19 @@ void draw_compare_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
       if (ImGui::Checkbox("Link cameras", &linked)) set_link_cameras(s, linked);
       ImGui::SameLine();
       if (ImGui::Checkbox("Heat map", &c.show_difference)) request_compare_bindings(s);
-      if (c.mode == CompareMode::SecondCage) {
-        ImGui::SameLine();
+      if (c.mode == CompareMode::SecondCage) {  // on a row of its own: the toolbar stays within the canvas
         if (ImGui::Button("Second cage...")) open_file_dialog(s, FileAction::OpenSecondCage);
         if (c.second.mesh) {
           ImGui::SameLine();
           if (ImGui::Button("Rest pose##second")) reset_second_pose(s);
+          ImGui::SameLine();
+          ImGui::BeginDisabled(c.second.undo_poses.empty());
+          if (ImGui::Button("Undo##second")) undo_second_pose(s);
+          ImGui::EndDisabled();
+          ImGui::SameLine();
+          ImGui::BeginDisabled(c.second.redo_poses.empty());
+          if (ImGui::Button("Redo##second")) redo_second_pose(s);
+          ImGui::EndDisabled();
         }
       }
       if (s.ui.worker.busy()) {

@@ -288,8 +288,34 @@ TEST_CASE("second cage: its own binding and pose in view 2", "[app][deform]") {
   CHECK(s.document.cage_pose == pose_before);
   s.view.render.draw_cage = true;
   save_window(*v, "compare_second_cage.png");
+  const Eigen::MatrixXd posed_pose = s.compare.second.pose;
   reset_second_pose(s);
   CHECK(s.compare.second.pose == s.compare.second.mesh->V);
+
+  // The second cage's own undo history: the rest pose and a drag are undone and redone, and the
+  // document's history is not touched.
+  CHECK(undo_second_pose(s));
+  CHECK(s.compare.second.pose == posed_pose);
+  push_second_undo(s);  // what a click on a handle does before its drag
+  translate_second_selection(s, Eigen::RowVector3d(0.1, 0.0, 0.0));
+  const Eigen::MatrixXd dragged = s.compare.second.pose;
+  CHECK(undo_second_pose(s));
+  CHECK(s.compare.second.pose == posed_pose);
+  CHECK(redo_second_pose(s));
+  CHECK(s.compare.second.pose == dragged);
+  CHECK_FALSE(redo_second_pose(s));
+  CHECK(undo_second_pose(s));
+  CHECK(s.compare.second.pose == posed_pose);
+  CHECK_FALSE(undo_second_pose(s));  // the undone rest pose was dropped by the new drag
+  CHECK(s.document.cage_pose == pose_before);
+  s.view.render.draw_cage = false;
+  REQUIRE(v->frame());
+  CHECK(mask_difference(view_mask(s, posed, 1), view_mask(s, v->canvas_image(1, false), 1)) < 0.001);
+  // A new second cage starts a new history.
+  REQUIRE(redo_second_pose(s));
+  REQUIRE(load_second_cage(s, dir + "/bigger.obj"));
+  CHECK(s.compare.second.undo_poses.empty());
+  CHECK(s.compare.second.redo_poses.empty());
   std::filesystem::remove_all(dir);
 }
 
