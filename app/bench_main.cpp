@@ -6,7 +6,7 @@
 //
 // Times are wall-clock seconds; "ns/pair" is seconds × threads / (#vertices × #cage faces), i.e. the
 // cost of one (vertex, face) evaluation on one thread. The same figure from the process's CPU time is
-// printed too: on a machine shared with other work it is the one that does not depend on that load.
+// printed too: time a thread spends waiting for a core does not count in it.
 // A "cold" bind is the first one in a fresh process (forked for it: fresh pages, cold caches), the
 // others are "warm"; for repeated measurements the best and the median are shown. The kernel (system)
 // time of each is printed beside it: on a virtual machine whose host takes freed memory back, the

@@ -1,6 +1,5 @@
 #include "render/canvas.h"
 
-
 #include <glm/gtc/type_ptr.hpp>
 #include <stdexcept>
 

@@ -22,7 +22,6 @@ struct Viewport {
   int x = 0, y = 0, width = 1, height = 1;
 };
 
-
 class Canvas {
  public:
   Canvas();  ///< compiles the shaders; throws std::runtime_error if the driver cannot

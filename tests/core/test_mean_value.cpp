@@ -185,7 +185,7 @@ TEST_CASE("corner gather: each cage vertex gets the sum of its corners' values",
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> values(static_cast<size_t>(3 * nf + 1));
   for (auto& v : values) v = u(rng);
-  values.back() = 0.0;
+  values.back() = 1e300;  // the padding slot: gather() zeroes it itself
   std::vector<double> expected(static_cast<size_t>(nc), 0.0), got(static_cast<size_t>(nc), -7.0);
   double total = 0;
   for (int k = 0; k < 3; ++k)

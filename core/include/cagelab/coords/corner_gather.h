@@ -40,12 +40,13 @@ class CornerGather {
       }
   }
 
-  /// Doubles `values` must hold: the 3·#CF corner values and one more, which must be 0.
+  /// Doubles `values` must hold: the 3·#CF corner values and one more, for the padding's zero.
   long value_count() const { return static_cast<long>(zero_) + 1; }
 
   /// out[j] = Σ of the values of vertex j's corners, with values[k·#CF + f] the value of corner k of
-  /// face f and values[3·#CF] == 0; returns Σ_j out[j].
-  double gather(const double* values, double* out) const {
+  /// face f; returns Σ_j out[j]. Sets values[3·#CF], the padding, to 0 first.
+  double gather(double* values, double* out) const {
+    values[zero_] = 0.0;
     const long groups = static_cast<long>(group_start_.size()) - 1;
     double sum = 0;
     for (long g = 0; g < groups; ++g) {

@@ -261,7 +261,7 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
   double* __restrict o1 = scratch;
   double* __restrict o2 = scratch + nf;
   double* __restrict o3 = scratch + 2 * nf;
-  double* __restrict OM = scratch + 3 * nf + 1;  // scratch[3 nf] is the corner gather's zero
+  double* __restrict OM = scratch + 3 * nf + 1;  // scratch[3 nf] is the corner gather's padding
   double* __restrict ps = psi;
   constexpr double inv4pi = 1.0 / (4.0 * M_PI);
   double omega_sum = 0.0;
@@ -361,7 +361,6 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     }
   }
 
-  scratch[3 * nf] = 0.0;
   cage.corners.gather(scratch, phi);  // o1, o2, o3 are consecutive in scratch
   const int* k1 = cage.corner[0].data();
   const int* k2 = cage.corner[1].data();

@@ -328,7 +328,6 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
       w1[f] = wf[0], w2[f] = wf[1], w3[f] = wf[2];
     }
   }
-  scratch[3 * nf] = 0.0;  // the gather's padding
   const double is = 1.0 / cage.corners.gather(scratch, w);  // w1, w2, w3 are consecutive in scratch
   for (long j = 0; j < nc; ++j) w[j] *= is;
 }
