@@ -97,6 +97,24 @@ inline Eigen::MatrixXd points_inside(const cagelab::Mesh& cage, int n, unsigned 
   return V;
 }
 
+/// 29 points (three full groups of eight and a partial one, for kernels that take several points at
+/// once) in which every kind of point the kernels treat specially sits among ordinary interior ones: a
+/// cage vertex, a point on an edge, one on a face, one 1e-7 (of the diagonal) inside an edge, one
+/// outside the cage beyond a face, and one far away.
+inline Eigen::MatrixXd mixed_points(const cagelab::Mesh& cage) {
+  Eigen::MatrixXd X = points_inside(cage, 29, 11);
+  const Eigen::RowVector3d a = cage.V.row(cage.F(0, 0)), b = cage.V.row(cage.F(0, 1)), c = cage.V.row(cage.F(0, 2));
+  const Eigen::RowVector3d n = (b - a).cross(c - a).normalized();  // outward
+  const double L = (cage.V.colwise().maxCoeff() - cage.V.colwise().minCoeff()).norm();
+  X.row(2) = a;
+  X.row(5) = 0.6 * a + 0.4 * b;
+  X.row(9) = 0.2 * a + 0.3 * b + 0.5 * c;
+  X.row(14) = 0.3 * a + 0.7 * c - 1e-7 * L * n;
+  X.row(17) = (a + b + c) / 3.0 + 0.05 * L * n;
+  X.row(27) = 3.0 * L * n;
+  return X;
+}
+
 /// The cage's vertices and the character scaled about the origin by `s`.
 inline cagelab::Mesh scaled(cagelab::Mesh m, double s) {
   m.V *= s;

@@ -195,3 +195,33 @@ TEST_CASE("Green: points outside the cage are reported and extended through a fa
   CHECK((h.Phi.row(0) - h.Phi.row(1)).cwiseAbs().maxCoeff() <= 1e-5);
   CHECK((h.Psi.row(0) - h.Psi.row(1)).cwiseAbs().maxCoeff() <= 1e-5);
 }
+
+TEST_CASE("Green: points evaluated together get the coordinates each gets alone", "[coords]") {
+  // Eight points at a time, one vector lane each; points near edges, on the cage or outside it are
+  // redone one by one. No lane may see another's point, and the result must be the one-point kernel's.
+  for (const auto& c : cages()) {
+    INFO(c.name);
+    const GreenCage gc(c.cage.V, c.cage.F);
+    const Eigen::MatrixXd X = cagelab_test::mixed_points(c.cage);
+    Eigen::MatrixXd Phi, Psi;
+    const Status st = green_coordinates(X, c.cage.V, c.cage.F, Phi, Psi);
+    REQUIRE(st.ok);
+    REQUIRE(st.warnings.size() == 1);
+    std::vector<double> scratch(static_cast<size_t>(green_scratch_size(gc.nf)));
+    Eigen::RowVectorXd phi(c.cage.V.rows()), psi(c.cage.F.rows());
+    int outside = 0;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      INFO("point " << i);
+      const GC one = green(X.row(i), c.cage);
+      CHECK(one.Phi == Phi.row(i));  // alone in its group: the same bits
+      CHECK(one.Psi == Psi.row(i));
+      const double x[3] = {X(i, 0), X(i, 1), X(i, 2)};
+      outside += green_point(gc, x, phi.data(), psi.data(), scratch.data()) == GreenPointKind::Outside;
+      CHECK((phi - Phi.row(i)).cwiseAbs().maxCoeff() <= 1e-14 * std::max(1.0, phi.cwiseAbs().maxCoeff()));
+      CHECK((psi - Psi.row(i)).cwiseAbs().maxCoeff() <= 1e-14 * std::max(1.0, psi.cwiseAbs().maxCoeff()));
+    }
+    // The two points put outside, and the cage vertex when its solid angle is under half a sphere.
+    CHECK(outside >= 2);
+    CHECK(st.warnings[0].find(std::to_string(outside) + " of 29") != std::string::npos);
+  }
+}

@@ -169,6 +169,26 @@ TEST_CASE("mean value: stable very close to vertices, edges, faces and face plan
   }
 }
 
+TEST_CASE("mean value: points evaluated together get the weights each gets alone", "[coords]") {
+  // The kernel evaluates eight points at a time (one vector lane each) and redoes the special ones
+  // one by one: no lane may see another's point, and the groups' result must be the one-point kernel's.
+  for (const auto& c : cages()) {
+    INFO(c.name);
+    const MeanValueCage mc(c.cage.V, c.cage.F);
+    const Eigen::MatrixXd X = cagelab_test::mixed_points(c.cage);
+    const Eigen::MatrixXd W = mvc(X, c.cage);
+    std::vector<double> scratch(static_cast<size_t>(mean_value_scratch_size(mc.nf)));
+    Eigen::RowVectorXd w(c.cage.V.rows());
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      INFO("point " << i);
+      CHECK(mvc(X.row(i), c.cage) == W.row(i));  // alone in its group: the same bits
+      const double x[3] = {X(i, 0), X(i, 1), X(i, 2)};
+      mean_value_point(mc, x, w.data(), scratch.data());
+      CHECK((w - W.row(i)).cwiseAbs().maxCoeff() <= 1e-14 * std::max(1.0, w.cwiseAbs().maxCoeff()));
+    }
+  }
+}
+
 TEST_CASE("corner gather: each cage vertex gets the sum of its corners' values", "[coords]") {
   // A fan around vertex 0 (valence 11, far above its neighbours'), plus icosphere faces: groups of
   // eight vertices with very different valences, and a vertex count that is not a multiple of eight.

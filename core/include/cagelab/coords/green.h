@@ -20,6 +20,9 @@
 /// (w = total solid angle / 4π): for exterior points this is the paper's extension through the face
 /// that sees them, for boundary points the interior limit. Rest positions are then reproduced
 /// everywhere.
+/// The binding evaluates eight points at once, one per vector lane, face after face (green_points);
+/// green_point is the same for one point, vectorised over the faces, for the points near an edge's
+/// line, on the cage or outside it.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -35,8 +38,8 @@
 #include "../status.h"
 #include "corner_gather.h"
 #include "parallel_blocks.h"
+#include "point_lanes.h"
 #include "simd_math.h"
-#include "store_columns.h"
 
 namespace cagelab {
 
@@ -196,6 +199,84 @@ inline void face_terms_long_double(const GreenCage& cage, long f, const double* 
   omega = static_cast<double>(om);
 }
 
+/// Raw pointers to a GreenCage's per-face arrays, for the kernels' inner loops.
+struct FaceArrays {
+  const double *p[9], *n[3], *t[9], *m[9], *g[3], *M[6], *two_area, *floor1, *floor2, *H[3], *tau[3];
+  explicit FaceArrays(const GreenCage& c) : two_area(c.two_area.data()), floor1(c.floor1.data()), floor2(c.floor2.data()) {
+    for (int i = 0; i < 9; ++i) p[i] = c.p[i].data(), t[i] = c.t[i].data(), m[i] = c.m[i].data();
+    for (int i = 0; i < 3; ++i) n[i] = c.n[i].data(), g[i] = c.g[i].data(), H[i] = c.H[i].data(), tau[i] = c.tau[i].data();
+    for (int i = 0; i < 6; ++i) M[i] = c.M[i].data();
+  }
+};
+
+/// The closed-form terms of face f seen from the point (x0, x1, x2): ψ, the three corners' φ terms
+/// o1, o2, o3 and the signed solid angle Ω (all with their 1/(4π) but Ω), and whether an edge line
+/// passes within 1e-4 (relative) of the point (`near_edge` 1, else 0). Inlined into the vectorised
+/// loops over faces (one point) and over points (one face).
+__attribute__((always_inline)) inline void face_terms(const FaceArrays& A, long f, double x0, double x1, double x2,
+                                                      double& psi, double& o1, double& o2, double& o3, double& omega,
+                                                      double& near_edge) {
+  constexpr double inv4pi = 1.0 / (4.0 * M_PI);
+  const double ax = A.p[0][f] - x0, ay = A.p[1][f] - x1, az = A.p[2][f] - x2;
+  const double bx = A.p[3][f] - x0, by = A.p[4][f] - x1, bz = A.p[5][f] - x2;
+  const double cx = A.p[6][f] - x0, cy = A.p[7][f] - x1, cz = A.p[8][f] - x2;
+  const double ra = std::sqrt(ax * ax + ay * ay + az * az);
+  const double rb = std::sqrt(bx * bx + by * by + bz * bz);
+  const double rc = std::sqrt(cx * cx + cy * cy + cz * cz);
+  // Heights and in-plane offsets from the nearest corner: equal in exact arithmetic, but only the
+  // nearest keeps its relative accuracy when the point is close to a corner or an edge.
+  const double ha = A.n[0][f] * ax + A.n[1][f] * ay + A.n[2][f] * az, hb = A.n[0][f] * bx + A.n[1][f] * by + A.n[2][f] * bz;
+  const double hc = A.n[0][f] * cx + A.n[1][f] * cy + A.n[2][f] * cz;
+  const double h = ((ra <= rb) & (ra <= rc)) ? ha : (rb <= rc ? hb : hc);  // > 0 below (inside of) the face
+  const double h2 = h * h;
+  // Edge 1: corner 2 → corner 3; edge 2: 3 → 1; edge 3: 1 → 2.
+  const double d1b = A.m[0][f] * bx + A.m[1][f] * by + A.m[2][f] * bz, d1c = A.m[0][f] * cx + A.m[1][f] * cy + A.m[2][f] * cz;
+  const double d2c = A.m[3][f] * cx + A.m[4][f] * cy + A.m[5][f] * cz, d2a = A.m[3][f] * ax + A.m[4][f] * ay + A.m[5][f] * az;
+  const double d3a = A.m[6][f] * ax + A.m[7][f] * ay + A.m[8][f] * az, d3b = A.m[6][f] * bx + A.m[7][f] * by + A.m[8][f] * bz;
+  const double d1 = rb <= rc ? d1b : d1c, d2 = rc <= ra ? d2c : d2a, d3 = ra <= rb ? d3a : d3b;
+  const double s1a = A.t[0][f] * bx + A.t[1][f] * by + A.t[2][f] * bz, s1b = A.t[0][f] * cx + A.t[1][f] * cy + A.t[2][f] * cz;
+  const double s2a = A.t[3][f] * cx + A.t[4][f] * cy + A.t[5][f] * cz, s2b = A.t[3][f] * ax + A.t[4][f] * ay + A.t[5][f] * az;
+  const double s3a = A.t[6][f] * ax + A.t[7][f] * ay + A.t[8][f] * az, s3b = A.t[6][f] * bx + A.t[7][f] * by + A.t[8][f] * bz;
+  // I = log((r_b + s_b) / (r_a + s_a)), with whichever of the equal forms has no cancellation.
+  const double fl1 = A.floor1[f], fl2 = A.floor2[f];
+  const double n1 = s1a >= 0 ? rc + s1b : (s1b <= 0 ? rb - s1a : (rc + s1b) * (rb - s1a));
+  const double q1 = s1a >= 0 ? rb + s1a : (s1b <= 0 ? rc - s1b : d1 * d1 + h2);
+  const double n2 = s2a >= 0 ? ra + s2b : (s2b <= 0 ? rc - s2a : (ra + s2b) * (rc - s2a));
+  const double q2 = s2a >= 0 ? rc + s2a : (s2b <= 0 ? ra - s2b : d2 * d2 + h2);
+  const double n3 = s3a >= 0 ? rb + s3b : (s3b <= 0 ? ra - s3a : (rb + s3b) * (ra - s3a));
+  const double q3 = s3a >= 0 ? ra + s3a : (s3b <= 0 ? rb - s3b : d3 * d3 + h2);
+  const bool c1 = (s1a < 0) & (s1b > 0), c2 = (s2a < 0) & (s2b > 0), c3 = (s3a < 0) & (s3b > 0);
+  const double I1 = simd::log(std::max(n1, c1 ? fl2 : fl1) / std::max(q1, c1 ? fl2 : fl1));
+  const double I2 = simd::log(std::max(n2, c2 ? fl2 : fl1) / std::max(q2, c2 ? fl2 : fl1));
+  const double I3 = simd::log(std::max(n3, c3 ? fl2 : fl1) / std::max(q3, c3 ? fl2 : fl1));
+  // Signed solid angle (van Oosterom & Strackee); +0 in the plane so that "on the face" means inside.
+  const double det = A.two_area[f] * h + 0.0;
+  // det / den = tan(Ω/2) (van Oosterom & Strackee), with den written in the frame of the edge line
+  // nearest to the point: r_c (r_a r_b + a·b) + r_a r_b c·(û_a + û_b) in terms of that edge's arc
+  // coordinates s, distance ρ and in-plane offset d. Unlike the plain sum of products it does not
+  // cancel when the point approaches the edge, and it stays consistent with h and d.
+  const double p1 = d1 * d1 + h2, p2 = d2 * d2 + h2, p3 = d3 * d3 + h2;  // ρ_k²
+  const bool e1 = (p1 <= p2) & (p1 <= p3), e2 = (!e1) & (p2 <= p3);
+  const double rs = e1 ? rb : (e2 ? rc : ra), re = e1 ? rc : (e2 ? ra : rb), ro = e1 ? ra : (e2 ? rb : rc);
+  const double ss = e1 ? s1a : (e2 ? s2a : s3a), se = e1 ? s1b : (e2 ? s2b : s3b);
+  const double rho2 = e1 ? p1 : (e2 ? p2 : p3), dk = e1 ? d1 : (e2 ? d2 : d3);
+  const double h1 = A.H[0][f], h2e = A.H[1][f], h3 = A.H[2][f], ta1 = A.tau[0][f], ta2 = A.tau[1][f], ta3 = A.tau[2][f];
+  const double Hk = e1 ? h1 : (e2 ? h2e : h3), tk = e1 ? ta1 : (e2 ? ta2 : ta3);
+  // (Both branches are evaluated: a division inside a conditional would keep the loop scalar.)
+  const double ps_far = rho2 / (rs - ss), me_far = rho2 / (re + se);
+  const double Ps = ss >= 0 ? rs + ss : ps_far;  // r_s + s_s without cancellation
+  const double Me = se <= 0 ? re - se : me_far;  // r_e − s_e
+  const double x_between = 0.5 * (Ps * (re + se) + (rs - ss) * Me) + rho2, x_beyond = rs * re + ss * se + rho2;
+  const double X = ss * se < 0 ? x_between : x_beyond;  // (a `&` of two comparisons here defeats if-conversion)
+  const double den = ro * X + (ss + tk) * (re * Ps - rs * Me) + (rs + re) * (rho2 - dk * Hk);
+  omega = 2.0 * simd::atan2(det, den);
+  near_edge = rho2 < 1e-8 * rs * re ? 1.0 : 0.0;
+  psi = inv4pi * (d1 * I1 + d2 * I2 + d3 * I3 - h * omega);
+  o1 = A.g[0][f] * (d1 * omega + h * I1) + h * (A.M[0][f] * I2 + A.M[1][f] * I3);
+  o2 = A.g[1][f] * (d2 * omega + h * I2) + h * (A.M[2][f] * I1 + A.M[3][f] * I3);
+  o3 = A.g[2][f] * (d3 * omega + h * I3) + h * (A.M[4][f] * I1 + A.M[5][f] * I2);
+}
+
 }  // namespace green_detail
 
 /// Doubles of scratch space green_point needs for a cage of `nf` faces.
@@ -222,42 +303,7 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
   const double* __restrict Nx = cage.n[0].data();
   const double* __restrict Ny = cage.n[1].data();
   const double* __restrict Nz = cage.n[2].data();
-  const double* __restrict T1x = cage.t[0].data();
-  const double* __restrict T1y = cage.t[1].data();
-  const double* __restrict T1z = cage.t[2].data();
-  const double* __restrict T2x = cage.t[3].data();
-  const double* __restrict T2y = cage.t[4].data();
-  const double* __restrict T2z = cage.t[5].data();
-  const double* __restrict T3x = cage.t[6].data();
-  const double* __restrict T3y = cage.t[7].data();
-  const double* __restrict T3z = cage.t[8].data();
-  const double* __restrict M1x = cage.m[0].data();
-  const double* __restrict M1y = cage.m[1].data();
-  const double* __restrict M1z = cage.m[2].data();
-  const double* __restrict M2x = cage.m[3].data();
-  const double* __restrict M2y = cage.m[4].data();
-  const double* __restrict M2z = cage.m[5].data();
-  const double* __restrict M3x = cage.m[6].data();
-  const double* __restrict M3y = cage.m[7].data();
-  const double* __restrict M3z = cage.m[8].data();
-  const double* __restrict G1 = cage.g[0].data();
-  const double* __restrict G2 = cage.g[1].data();
-  const double* __restrict G3 = cage.g[2].data();
-  const double* __restrict M12 = cage.M[0].data();
-  const double* __restrict M13 = cage.M[1].data();
-  const double* __restrict M21 = cage.M[2].data();
-  const double* __restrict M23 = cage.M[3].data();
-  const double* __restrict M31 = cage.M[4].data();
-  const double* __restrict M32 = cage.M[5].data();
-  const double* __restrict A2 = cage.two_area.data();
-  const double* __restrict FL1 = cage.floor1.data();
-  const double* __restrict FL2 = cage.floor2.data();
-  const double* __restrict H1 = cage.H[0].data();
-  const double* __restrict H2 = cage.H[1].data();
-  const double* __restrict H3 = cage.H[2].data();
-  const double* __restrict TA1 = cage.tau[0].data();
-  const double* __restrict TA2 = cage.tau[1].data();
-  const double* __restrict TA3 = cage.tau[2].data();
+  const green_detail::FaceArrays A(cage);
   double* __restrict o1 = scratch;
   double* __restrict o2 = scratch + nf;
   double* __restrict o3 = scratch + 2 * nf;
@@ -269,66 +315,11 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
 
 #pragma omp simd reduction(+ : omega_sum) reduction(max : near_edge)
   for (long f = 0; f < nf; ++f) {
-    const double ax = P1x[f] - x0, ay = P1y[f] - x1, az = P1z[f] - x2;
-    const double bx = P2x[f] - x0, by = P2y[f] - x1, bz = P2z[f] - x2;
-    const double cx = P3x[f] - x0, cy = P3y[f] - x1, cz = P3z[f] - x2;
-    const double ra = std::sqrt(ax * ax + ay * ay + az * az);
-    const double rb = std::sqrt(bx * bx + by * by + bz * bz);
-    const double rc = std::sqrt(cx * cx + cy * cy + cz * cz);
-    // Heights and in-plane offsets from the nearest corner: equal in exact arithmetic, but only the
-    // nearest keeps its relative accuracy when the point is close to a corner or an edge.
-    const double ha = Nx[f] * ax + Ny[f] * ay + Nz[f] * az, hb = Nx[f] * bx + Ny[f] * by + Nz[f] * bz;
-    const double hc = Nx[f] * cx + Ny[f] * cy + Nz[f] * cz;
-    const double h = ((ra <= rb) & (ra <= rc)) ? ha : (rb <= rc ? hb : hc);  // > 0 below (inside of) the face
-    const double h2 = h * h;
-    // Edge 1: corner 2 → corner 3; edge 2: 3 → 1; edge 3: 1 → 2.
-    const double d1b = M1x[f] * bx + M1y[f] * by + M1z[f] * bz, d1c = M1x[f] * cx + M1y[f] * cy + M1z[f] * cz;
-    const double d2c = M2x[f] * cx + M2y[f] * cy + M2z[f] * cz, d2a = M2x[f] * ax + M2y[f] * ay + M2z[f] * az;
-    const double d3a = M3x[f] * ax + M3y[f] * ay + M3z[f] * az, d3b = M3x[f] * bx + M3y[f] * by + M3z[f] * bz;
-    const double d1 = rb <= rc ? d1b : d1c, d2 = rc <= ra ? d2c : d2a, d3 = ra <= rb ? d3a : d3b;
-    const double s1a = T1x[f] * bx + T1y[f] * by + T1z[f] * bz, s1b = T1x[f] * cx + T1y[f] * cy + T1z[f] * cz;
-    const double s2a = T2x[f] * cx + T2y[f] * cy + T2z[f] * cz, s2b = T2x[f] * ax + T2y[f] * ay + T2z[f] * az;
-    const double s3a = T3x[f] * ax + T3y[f] * ay + T3z[f] * az, s3b = T3x[f] * bx + T3y[f] * by + T3z[f] * bz;
-    // I = log((r_b + s_b) / (r_a + s_a)), with whichever of the equal forms has no cancellation.
-    const double fl1 = FL1[f], fl2 = FL2[f];
-    const double n1 = s1a >= 0 ? rc + s1b : (s1b <= 0 ? rb - s1a : (rc + s1b) * (rb - s1a));
-    const double q1 = s1a >= 0 ? rb + s1a : (s1b <= 0 ? rc - s1b : d1 * d1 + h2);
-    const double n2 = s2a >= 0 ? ra + s2b : (s2b <= 0 ? rc - s2a : (ra + s2b) * (rc - s2a));
-    const double q2 = s2a >= 0 ? rc + s2a : (s2b <= 0 ? ra - s2b : d2 * d2 + h2);
-    const double n3 = s3a >= 0 ? rb + s3b : (s3b <= 0 ? ra - s3a : (rb + s3b) * (ra - s3a));
-    const double q3 = s3a >= 0 ? ra + s3a : (s3b <= 0 ? rb - s3b : d3 * d3 + h2);
-    const bool c1 = (s1a < 0) & (s1b > 0), c2 = (s2a < 0) & (s2b > 0), c3 = (s3a < 0) & (s3b > 0);
-    const double I1 = simd::log(std::max(n1, c1 ? fl2 : fl1) / std::max(q1, c1 ? fl2 : fl1));
-    const double I2 = simd::log(std::max(n2, c2 ? fl2 : fl1) / std::max(q2, c2 ? fl2 : fl1));
-    const double I3 = simd::log(std::max(n3, c3 ? fl2 : fl1) / std::max(q3, c3 ? fl2 : fl1));
-    // Signed solid angle (van Oosterom & Strackee); +0 in the plane so that "on the face" means inside.
-    const double det = A2[f] * h + 0.0;
-    // det / den = tan(Ω/2) (van Oosterom & Strackee), with den written in the frame of the edge line
-    // nearest to the point: r_c (r_a r_b + a·b) + r_a r_b c·(û_a + û_b) in terms of that edge's arc
-    // coordinates s, distance ρ and in-plane offset d. Unlike the plain sum of products it does not
-    // cancel when the point approaches the edge, and it stays consistent with h and d.
-    const double p1 = d1 * d1 + h2, p2 = d2 * d2 + h2, p3 = d3 * d3 + h2;  // ρ_k²
-    const bool e1 = (p1 <= p2) & (p1 <= p3), e2 = (!e1) & (p2 <= p3);
-    const double rs = e1 ? rb : (e2 ? rc : ra), re = e1 ? rc : (e2 ? ra : rb), ro = e1 ? ra : (e2 ? rb : rc);
-    const double ss = e1 ? s1a : (e2 ? s2a : s3a), se = e1 ? s1b : (e2 ? s2b : s3b);
-    const double rho2 = e1 ? p1 : (e2 ? p2 : p3), dk = e1 ? d1 : (e2 ? d2 : d3);
-    const double h1 = H1[f], h2e = H2[f], h3 = H3[f], ta1 = TA1[f], ta2 = TA2[f], ta3 = TA3[f];
-    const double Hk = e1 ? h1 : (e2 ? h2e : h3), tk = e1 ? ta1 : (e2 ? ta2 : ta3);
-    // (Both branches are evaluated: a division inside a conditional would keep the loop scalar.)
-    const double ps_far = rho2 / (rs - ss), me_far = rho2 / (re + se);
-    const double Ps = ss >= 0 ? rs + ss : ps_far;  // r_s + s_s without cancellation
-    const double Me = se <= 0 ? re - se : me_far;  // r_e − s_e
-    const double x_between = 0.5 * (Ps * (re + se) + (rs - ss) * Me) + rho2, x_beyond = rs * re + ss * se + rho2;
-    const double X = ss * se < 0 ? x_between : x_beyond;  // (a `&` of two comparisons here defeats if-conversion)
-    const double den = ro * X + (ss + tk) * (re * Ps - rs * Me) + (rs + re) * (rho2 - dk * Hk);
-    const double omega = 2.0 * simd::atan2(det, den);
-    omega_sum += omega;
-    OM[f] = omega;
-    near_edge = std::max(near_edge, rho2 < 1e-8 * rs * re ? 1.0 : 0.0);
-    ps[f] = inv4pi * (d1 * I1 + d2 * I2 + d3 * I3 - h * omega);
-    o1[f] = G1[f] * (d1 * omega + h * I1) + h * (M12[f] * I2 + M13[f] * I3);
-    o2[f] = G2[f] * (d2 * omega + h * I2) + h * (M21[f] * I1 + M23[f] * I3);
-    o3[f] = G3[f] * (d3 * omega + h * I3) + h * (M31[f] * I1 + M32[f] * I2);
+    double om, ne;
+    green_detail::face_terms(A, f, x0, x1, x2, ps[f], o1[f], o2[f], o3[f], om, ne);
+    omega_sum += om;
+    OM[f] = om;
+    near_edge = std::max(near_edge, ne);
   }
 
   // Within 1e-4 (relative) of an edge's line, redo those few faces in long double.
@@ -414,6 +405,61 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
   return w < 0.5 ? GreenPointKind::Outside : GreenPointKind::Boundary;
 }
 
+/// Doubles of scratch space green_points needs for a cage of `nc` vertices and `nf` faces.
+inline long green_points_scratch_size(long nc, long nf) { return (kPointLanes + 1) * (nc + nf) + green_scratch_size(nf); }
+
+/// Green coordinates of m ≤ kPointLanes points at once, point i at (px[i], py[i], pz[i]): writes φ_j of
+/// point i to phi[j·ld + i] and ψ_f to psi[f·ld + i] (rows [0, m) of column-major matrices with leading
+/// dimension ld). The faces are the outer loop and the points the vector lanes: each face's φ terms are
+/// added straight into per-vertex accumulators of kPointLanes lanes, and every column's rows are
+/// written together. Points near an edge's line, on the cage or outside it are redone by green_point;
+/// `outside` and `boundary` count those it classified so. `scratch` holds
+/// green_points_scratch_size(#C, #CF) doubles.
+inline void green_points(const GreenCage& cage, const double* px, const double* py, const double* pz, long m, double* phi,
+                         double* psi, long ld, double* scratch, long& outside, long& boundary) {
+  constexpr int L = kPointLanes;
+  const long nf = cage.nf, nc = cage.nc;
+  const PointLanes pts(px, py, pz, m);
+  const double *xs = pts.x, *ys = pts.y, *zs = pts.z;
+  double* __restrict acc = scratch;  // acc[L·j + l]: φ of cage vertex j for point l
+  double* __restrict ps = scratch + L * nc;  // ps[L·f + l]: ψ of face f for point l
+  std::fill(acc, acc + L * nc, 0.0);
+  alignas(64) double omega_sum[L] = {}, near_edge[L] = {};
+  const green_detail::FaceArrays A(cage);
+  const int* c1 = cage.corner[0].data();
+  const int* c2 = cage.corner[1].data();
+  const int* c3 = cage.corner[2].data();
+  for (long f = 0; f < nf; ++f) {
+    double* __restrict a1 = acc + L * c1[f];  // the three corners are distinct vertices
+    double* __restrict a2 = acc + L * c2[f];
+    double* __restrict a3 = acc + L * c3[f];
+    double* __restrict pf = ps + L * f;
+#pragma omp simd
+    for (int l = 0; l < L; ++l) {
+      double o1, o2, o3, om, ne;
+      green_detail::face_terms(A, f, xs[l], ys[l], zs[l], pf[l], o1, o2, o3, om, ne);
+      a1[l] += o1;
+      a2[l] += o2;
+      a3[l] += o3;
+      omega_sum[l] += om;
+      near_edge[l] = std::max(near_edge[l], ne);
+    }
+  }
+  for (long j = 0; j < nc; ++j) pts.store(acc + L * j, phi + j * ld);
+  for (long f = 0; f < nf; ++f) pts.store(ps + L * f, psi + f * ld);
+  double* row_phi = scratch + L * (nc + nf);
+  double* row_psi = row_phi + nc;
+  for (long l = 0; l < m; ++l) {
+    if (near_edge[l] == 0 && std::abs(omega_sum[l] / (4.0 * M_PI) - 1.0) <= 1e-9) continue;  // inside, away from edges
+    const double x[3] = {xs[l], ys[l], zs[l]};
+    const GreenPointKind k = green_point(cage, x, row_phi, row_psi, row_psi + nf);
+    outside += k == GreenPointKind::Outside;
+    boundary += k == GreenPointKind::Boundary;
+    for (long j = 0; j < nc; ++j) phi[j * ld + l] = row_phi[j];
+    for (long f = 0; f < nf; ++f) psi[f * ld + l] = row_psi[f];
+  }
+}
+
 /// Per-face terms s_j n'_j (#CF×3) of the Green deformation for a posed cage: the unit normal of the
 /// posed face times its stretch factor s_j = ‖(u', v')‖ / ‖(u, v)‖ of Lipman et al. (2008), eq. (4):
 /// sqrt(|u'|²|v|² − 2(u'·v')(u·v) + |v'|²|u|²) / (√8 · rest area), with u, v (u', v') the rest
@@ -454,23 +500,16 @@ inline Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd&
   const int nthreads = resolve_thread_count(threads);
   std::vector<std::vector<double>> scratch(static_cast<size_t>(nthreads));
   std::atomic<long> outside{0}, boundary{0};
+  const double* X = V.data();  // column-major: x, y and z of consecutive points are consecutive
   const bool done = parallel_blocks(nv, block, nthreads, progress, [&](long b, long e, int t) {
     auto& buf = scratch[static_cast<size_t>(t)];
-    const long ns = green_scratch_size(nf);
-    buf.resize(static_cast<size_t>(ns + block * (nc + nf)));
-    double* rphi = buf.data() + ns;     // block×#C
-    double* rpsi = rphi + block * nc;       // block×#CF
+    buf.resize(static_cast<size_t>(green_points_scratch_size(nc, nf)));
     long out_here = 0, bnd_here = 0;
-    for (long v = b; v < e; ++v) {
-      const double x[3] = {V(v, 0), V(v, 1), V(v, 2)};
-      const GreenPointKind k = green_point(cage, x, rphi + (v - b) * nc, rpsi + (v - b) * nf, buf.data());
-      out_here += k == GreenPointKind::Outside;
-      bnd_here += k == GreenPointKind::Boundary;
-    }
+    for (long v = b; v < e; v += kPointLanes)
+      green_points(cage, X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v), phi_out.data() + v,
+                   psi_out.data() + v, nv, buf.data(), out_here, bnd_here);
     outside += out_here;
     boundary += bnd_here;
-    store_block_columns(rphi, e - b, nc, phi_out.data(), nv, b);
-    store_block_columns(rpsi, e - b, nf, psi_out.data(), nv, b);
   }, kBlocksPerClaim);
   if (!done) return Status::error("cancelled");
   Phi.swap(phi_out);

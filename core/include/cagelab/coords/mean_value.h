@@ -8,7 +8,9 @@
 /// Numerics. Ju's per-face formula is evaluated with half angles: for the unit vectors u_i from the
 /// point to the triangle's corners, sin(θ_i/2) = |u_j − u_k|/2 and cos(θ_i/2) = |u_j + u_k|/2 are exact
 /// to rounding at every angle and θ_i/2 = atan2 of the two (9 sqrt and 3 inlined atan2 per point and
-/// face, one vectorised loop over the faces). The spherical half-angle sums sin(s), sin(s − θ_i) follow
+/// face). The binding evaluates eight points at once, one per vector lane, face after face, adding each
+/// face's weights straight into the cage vertices' columns (mean_value_points); mean_value_point is the
+/// same formula for one point, vectorised over the faces, for the points that need a special case. The spherical half-angle sums sin(s), sin(s − θ_i) follow
 /// from products of those sines and cosines, the smallest of the four is recomputed from
 /// det[u1 u2 u3]² = 4 sin s Π sin(s − θ_i) (so faces seen almost edge-on, and points almost on a face,
 /// keep full relative accuracy), and the numerators θ_i − c_{i+1}θ_{i−1} − c_{i−1}θ_{i+1} are assembled
@@ -32,8 +34,8 @@
 #include "../status.h"
 #include "corner_gather.h"
 #include "parallel_blocks.h"
+#include "point_lanes.h"
 #include "simd_math.h"
-#include "store_columns.h"
 
 namespace cagelab {
 
@@ -170,6 +172,97 @@ inline void face_weights_long_double(const MeanValueCage& cage, long f, const do
   }
 }
 
+/// Ju's weights of one face seen from one point, in the kernels' scaling (a positive factor common to
+/// all faces of a point, which the normalisation cancels): (ax, ay, az), (bx, by, bz), (cx, cy, cz) are
+/// the face's corners relative to the point and (nx, ny, nz) its unnormalised normal. Also gives what
+/// the special cases test: the smallest corner distance `dmin`, the smallest half-angle sine or cosine
+/// `amin`, and `splane`, the half-angle sum when the point is in the face's plane to rounding (else 0).
+/// Inlined into the vectorised loops over faces (one point) and over points (one face).
+__attribute__((always_inline)) inline void face_weights(double ax, double ay, double az, double bx, double by, double bz,
+                                                        double cx, double cy, double cz, double nx, double ny, double nz,
+                                                        double& w1, double& w2, double& w3, double& dmin, double& amin,
+                                                        double& splane) {
+  const double d1 = std::sqrt(ax * ax + ay * ay + az * az);
+  const double d2 = std::sqrt(bx * bx + by * by + bz * bz);
+  const double d3 = std::sqrt(cx * cx + cy * cy + cz * cz);
+  const double d12 = d1 * d2;
+  // Half the unit vectors u_k to the corners, so that |u_j ∓ u_k| / 2 needs no halving.
+  const double hinv = 0.5 / (d12 * d3);
+  const double i1 = d2 * d3 * hinv, i2 = d1 * d3 * hinv, i3 = d12 * hinv;
+  const double u1x = ax * i1, u1y = ay * i1, u1z = az * i1;
+  const double u2x = bx * i2, u2y = by * i2, u2z = bz * i2;
+  const double u3x = cx * i3, u3y = cy * i3, u3z = cz * i3;
+  // Side k is the arc opposite corner k: sin and cos of its half angle.
+  const double sa1 = std::sqrt((u2x - u3x) * (u2x - u3x) + (u2y - u3y) * (u2y - u3y) + (u2z - u3z) * (u2z - u3z));
+  const double ca1 = std::sqrt((u2x + u3x) * (u2x + u3x) + (u2y + u3y) * (u2y + u3y) + (u2z + u3z) * (u2z + u3z));
+  const double sa2 = std::sqrt((u3x - u1x) * (u3x - u1x) + (u3y - u1y) * (u3y - u1y) + (u3z - u1z) * (u3z - u1z));
+  const double ca2 = std::sqrt((u3x + u1x) * (u3x + u1x) + (u3y + u1y) * (u3y + u1y) + (u3z + u1z) * (u3z + u1z));
+  const double sa3 = std::sqrt((u1x - u2x) * (u1x - u2x) + (u1y - u2y) * (u1y - u2y) + (u1z - u2z) * (u1z - u2z));
+  const double ca3 = std::sqrt((u1x + u2x) * (u1x + u2x) + (u1y + u2y) * (u1y + u2y) + (u1z + u2z) * (u1z + u2z));
+  amin = std::min(std::min(std::min(sa1, ca1), std::min(sa2, ca2)), std::min(sa3, ca3));
+  // det[u1 u2 u3] from the unnormalised face normal and the nearest corner: accurate even for faces
+  // seen edge-on and for points close to a corner (the three corners give the same value exactly).
+  const double ea = nx * ax + ny * ay + nz * az, eb = nx * bx + ny * by + nz * bz;
+  const double ec = nx * cx + ny * cy + nz * cz;
+  const double detr = ((d1 <= d2) & (d1 <= d3)) ? ea : (d2 <= d3 ? eb : ec);
+  const double hdet = detr * hinv;  // det[u1 u2 u3] / 2
+  const double al1 = simd::atan2_first_quadrant(sa1, ca1), al2 = simd::atan2_first_quadrant(sa2, ca2);
+  const double al3 = simd::atan2_first_quadrant(sa3, ca3);
+  // Factors of two are folded away below (exact: the weights are normalised at the end).
+  const double st1 = sa1 * ca1, st2 = sa2 * ca2, st3 = sa3 * ca3;  // sin θ_k / 2
+  // sin(s), sin(s − θ_k) with s = al1 + al2 + al3, by the angle-sum formulas.
+  const double q1 = sa1 * ca2 * ca3, q2 = ca1 * sa2 * ca3, q3 = ca1 * ca2 * sa3, q0 = sa1 * sa2 * sa3;
+  double S0 = q1 + q2 + q3 - q0;
+  double S1 = -q1 + q2 + q3 + q0;
+  double S2 = q1 - q2 + q3 + q0;
+  double S3 = q1 + q2 - q3 + q0;
+  // The smallest of the four sines carries the cancellation: recompute it from det² = 4 S0 S1 S2 S3.
+  const bool m01 = S0 <= S1, m23 = S2 <= S3;
+  const double lo01 = m01 ? S0 : S1, hi01 = m01 ? S1 : S0;
+  const double lo23 = m23 ? S2 : S3, hi23 = m23 ? S3 : S2;
+  const bool mA = lo01 <= lo23;
+  const double others = mA ? hi01 * S2 * S3 : hi23 * S0 * S1;
+  // One division for the three reciprocals this face needs.
+  const double st123 = st1 * st2 * st3;
+  const double r = 1.0 / (others * st123 * detr);
+  const double fixed = hdet * hdet * (st123 * detr) * r;  // det² / (4 others)
+  const double T = 0.5 * others * detr * r;    // 4 / (sin θ1 sin θ2 sin θ3)
+  const double id = others * st123 * r;        // 1 / detr
+  const bool f0 = mA & m01, f1 = mA & !m01, f2 = (!mA) & m23, f3 = (!mA) & (!m23);
+  S0 = f0 ? fixed : S0;
+  S1 = f1 ? fixed : S1;
+  S2 = f2 ? fixed : S2;
+  S3 = f3 ? fixed : S3;
+  const double s = al1 + al2 + al3;
+  double D1 = al2 + al3 - al1, D2 = al3 + al1 - al2, D3 = al1 + al2 - al3;  // s − θ_k
+  const double dser = mvc_detail::asin_small(std::min(std::max(fixed, 0.0), 0.01));
+  D1 = (f1 & (D1 < 0.01)) ? dser : D1;
+  D2 = (f2 & (D2 < 0.01)) ? dser : D2;
+  D3 = (f3 & (D3 < 0.01)) ? dser : D3;
+  // 1 − |c_k| with c_k the cosine of the spherical angle at corner k, and the sign of c_k.
+  const double mk1 = S2 * S3, pk1 = S0 * S1;  // ∝ 1 − c1, 1 + c1
+  const double mk2 = S3 * S1, pk2 = S0 * S2;
+  const double mk3 = S1 * S2, pk3 = S0 * S3;
+  const bool pos1 = mk1 <= pk1, pos2 = mk2 <= pk2, pos3 = mk3 <= pk3;
+  const double e1 = st1 * T * (pos1 ? mk1 : pk1);
+  const double e2 = st2 * T * (pos2 ? mk2 : pk2);
+  const double e3 = st3 * T * (pos3 ? mk3 : pk3);
+  const double se1 = pos1 ? e1 : -e1, se2 = pos2 ? e2 : -e2, se3 = pos3 ? e3 : -e3;
+  // Half of θ_i − σ_{i+1}θ_{i−1} − σ_{i−1}θ_{i+1} in its cancellation-free form (θ_k = 2 al_k).
+  const double b1 = pos2 ? (pos3 ? -D1 : D3) : (pos3 ? D2 : s);
+  const double b2 = pos3 ? (pos1 ? -D2 : D1) : (pos1 ? D3 : s);
+  const double b3 = pos1 ? (pos2 ? -D3 : D2) : (pos2 ? D1 : s);
+  const double n1 = b1 + se2 * al3 + se3 * al2;
+  const double n2 = b2 + se3 * al1 + se1 * al3;
+  const double n3 = b3 + se1 * al2 + se2 * al1;
+  const bool ok = (detr != 0.0) & (st123 > 0.0) & (others > 0.0);
+  w1 = ok ? st1 * n1 * d2 * d3 * id : 0.0;
+  w2 = ok ? st2 * n2 * d3 * d1 * id : 0.0;
+  w3 = ok ? st3 * n3 * d1 * d2 * id : 0.0;
+  splane = std::abs(hdet) <= 0.5e-12 ? s : 0.0;
+  dmin = std::min(d1, std::min(d2, d3));
+}
+
 }  // namespace mvc_detail
 
 /// Doubles of scratch space mean_value_point needs for a cage of `nf` faces.
@@ -201,88 +294,12 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
 
 #pragma omp simd reduction(min : dmin, amin) reduction(max : smax)
   for (long f = 0; f < nf; ++f) {
-    const double ax = P1x[f] - x0, ay = P1y[f] - x1, az = P1z[f] - x2;
-    const double bx = P2x[f] - x0, by = P2y[f] - x1, bz = P2z[f] - x2;
-    const double cx = P3x[f] - x0, cy = P3y[f] - x1, cz = P3z[f] - x2;
-    const double d1 = std::sqrt(ax * ax + ay * ay + az * az);
-    const double d2 = std::sqrt(bx * bx + by * by + bz * bz);
-    const double d3 = std::sqrt(cx * cx + cy * cy + cz * cz);
-    const double d12 = d1 * d2;
-    // Half the unit vectors u_k to the corners, so that |u_j ∓ u_k| / 2 needs no halving.
-    const double hinv = 0.5 / (d12 * d3);
-    const double i1 = d2 * d3 * hinv, i2 = d1 * d3 * hinv, i3 = d12 * hinv;
-    const double u1x = ax * i1, u1y = ay * i1, u1z = az * i1;
-    const double u2x = bx * i2, u2y = by * i2, u2z = bz * i2;
-    const double u3x = cx * i3, u3y = cy * i3, u3z = cz * i3;
-    // Side k is the arc opposite corner k: sin and cos of its half angle.
-    const double sa1 = std::sqrt((u2x - u3x) * (u2x - u3x) + (u2y - u3y) * (u2y - u3y) + (u2z - u3z) * (u2z - u3z));
-    const double ca1 = std::sqrt((u2x + u3x) * (u2x + u3x) + (u2y + u3y) * (u2y + u3y) + (u2z + u3z) * (u2z + u3z));
-    const double sa2 = std::sqrt((u3x - u1x) * (u3x - u1x) + (u3y - u1y) * (u3y - u1y) + (u3z - u1z) * (u3z - u1z));
-    const double ca2 = std::sqrt((u3x + u1x) * (u3x + u1x) + (u3y + u1y) * (u3y + u1y) + (u3z + u1z) * (u3z + u1z));
-    const double sa3 = std::sqrt((u1x - u2x) * (u1x - u2x) + (u1y - u2y) * (u1y - u2y) + (u1z - u2z) * (u1z - u2z));
-    const double ca3 = std::sqrt((u1x + u2x) * (u1x + u2x) + (u1y + u2y) * (u1y + u2y) + (u1z + u2z) * (u1z + u2z));
-    amin = std::min(amin, std::min(std::min(std::min(sa1, ca1), std::min(sa2, ca2)), std::min(sa3, ca3)));
-    // det[u1 u2 u3] from the unnormalised face normal and the nearest corner: accurate even for faces
-    // seen edge-on and for points close to a corner (the three corners give the same value exactly).
-    const double ea = Nx[f] * ax + Ny[f] * ay + Nz[f] * az, eb = Nx[f] * bx + Ny[f] * by + Nz[f] * bz;
-    const double ec = Nx[f] * cx + Ny[f] * cy + Nz[f] * cz;
-    const double detr = ((d1 <= d2) & (d1 <= d3)) ? ea : (d2 <= d3 ? eb : ec);
-    const double hdet = detr * hinv;  // det[u1 u2 u3] / 2
-    const double al1 = simd::atan2_first_quadrant(sa1, ca1), al2 = simd::atan2_first_quadrant(sa2, ca2);
-    const double al3 = simd::atan2_first_quadrant(sa3, ca3);
-    // Factors of two are folded away below (exact: the weights are normalised at the end).
-    const double st1 = sa1 * ca1, st2 = sa2 * ca2, st3 = sa3 * ca3;  // sin θ_k / 2
-    // sin(s), sin(s − θ_k) with s = al1 + al2 + al3, by the angle-sum formulas.
-    const double q1 = sa1 * ca2 * ca3, q2 = ca1 * sa2 * ca3, q3 = ca1 * ca2 * sa3, q0 = sa1 * sa2 * sa3;
-    double S0 = q1 + q2 + q3 - q0;
-    double S1 = -q1 + q2 + q3 + q0;
-    double S2 = q1 - q2 + q3 + q0;
-    double S3 = q1 + q2 - q3 + q0;
-    // The smallest of the four sines carries the cancellation: recompute it from det² = 4 S0 S1 S2 S3.
-    const bool m01 = S0 <= S1, m23 = S2 <= S3;
-    const double lo01 = m01 ? S0 : S1, hi01 = m01 ? S1 : S0;
-    const double lo23 = m23 ? S2 : S3, hi23 = m23 ? S3 : S2;
-    const bool mA = lo01 <= lo23;
-    const double others = mA ? hi01 * S2 * S3 : hi23 * S0 * S1;
-    // One division for the three reciprocals this face needs.
-    const double st123 = st1 * st2 * st3;
-    const double r = 1.0 / (others * st123 * detr);
-    const double fixed = hdet * hdet * (st123 * detr) * r;  // det² / (4 others)
-    const double T = 0.5 * others * detr * r;    // 4 / (sin θ1 sin θ2 sin θ3)
-    const double id = others * st123 * r;        // 1 / detr
-    const bool f0 = mA & m01, f1 = mA & !m01, f2 = (!mA) & m23, f3 = (!mA) & (!m23);
-    S0 = f0 ? fixed : S0;
-    S1 = f1 ? fixed : S1;
-    S2 = f2 ? fixed : S2;
-    S3 = f3 ? fixed : S3;
-    const double s = al1 + al2 + al3;
-    double D1 = al2 + al3 - al1, D2 = al3 + al1 - al2, D3 = al1 + al2 - al3;  // s − θ_k
-    const double dser = mvc_detail::asin_small(std::min(std::max(fixed, 0.0), 0.01));
-    D1 = (f1 & (D1 < 0.01)) ? dser : D1;
-    D2 = (f2 & (D2 < 0.01)) ? dser : D2;
-    D3 = (f3 & (D3 < 0.01)) ? dser : D3;
-    // 1 − |c_k| with c_k the cosine of the spherical angle at corner k, and the sign of c_k.
-    const double mk1 = S2 * S3, pk1 = S0 * S1;  // ∝ 1 − c1, 1 + c1
-    const double mk2 = S3 * S1, pk2 = S0 * S2;
-    const double mk3 = S1 * S2, pk3 = S0 * S3;
-    const bool pos1 = mk1 <= pk1, pos2 = mk2 <= pk2, pos3 = mk3 <= pk3;
-    const double e1 = st1 * T * (pos1 ? mk1 : pk1);
-    const double e2 = st2 * T * (pos2 ? mk2 : pk2);
-    const double e3 = st3 * T * (pos3 ? mk3 : pk3);
-    const double se1 = pos1 ? e1 : -e1, se2 = pos2 ? e2 : -e2, se3 = pos3 ? e3 : -e3;
-    // Half of θ_i − σ_{i+1}θ_{i−1} − σ_{i−1}θ_{i+1} in its cancellation-free form (θ_k = 2 al_k).
-    const double b1 = pos2 ? (pos3 ? -D1 : D3) : (pos3 ? D2 : s);
-    const double b2 = pos3 ? (pos1 ? -D2 : D1) : (pos1 ? D3 : s);
-    const double b3 = pos1 ? (pos2 ? -D3 : D2) : (pos2 ? D1 : s);
-    const double n1 = b1 + se2 * al3 + se3 * al2;
-    const double n2 = b2 + se3 * al1 + se1 * al3;
-    const double n3 = b3 + se1 * al2 + se2 * al1;
-    const bool ok = (detr != 0.0) & (st123 > 0.0) & (others > 0.0);
-    w1[f] = ok ? st1 * n1 * d2 * d3 * id : 0.0;
-    w2[f] = ok ? st2 * n2 * d3 * d1 * id : 0.0;
-    w3[f] = ok ? st3 * n3 * d1 * d2 * id : 0.0;
-    smax = std::max(smax, std::abs(hdet) <= 0.5e-12 ? s : 0.0);  // in the plane of this face, to rounding
-    dmin = std::min(dmin, std::min(d1, std::min(d2, d3)));
+    double dm, am, sp;
+    mvc_detail::face_weights(P1x[f] - x0, P1y[f] - x1, P1z[f] - x2, P2x[f] - x0, P2y[f] - x1, P2z[f] - x2, P3x[f] - x0,
+                             P3y[f] - x1, P3z[f] - x2, Nx[f], Ny[f], Nz[f], w1[f], w2[f], w3[f], dm, am, sp);
+    dmin = std::min(dmin, dm);
+    amin = std::min(amin, am);
+    smax = std::max(smax, sp);
   }
 
   std::fill(w, w + nc, 0.0);
@@ -332,6 +349,75 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
   for (long j = 0; j < nc; ++j) w[j] *= is;
 }
 
+/// Doubles of scratch space mean_value_points needs for a cage of `nc` vertices and `nf` faces.
+inline long mean_value_points_scratch_size(long nc, long nf) {
+  return kPointLanes * nc + nc + mean_value_scratch_size(nf);
+}
+
+/// Mean value coordinates of m ≤ kPointLanes points at once, point i at (px[i], py[i], pz[i]):
+/// writes the weight of cage vertex j for point i to out[j·ld + i], i.e. rows [0, m) of a column-major
+/// matrix with leading dimension ld. The faces are the outer loop and the points the vector lanes, so
+/// each face's three weights are added straight into per-vertex accumulators of kPointLanes lanes
+/// and every column's rows are written together: no per-point corner sums, no transposition. Points
+/// that need a special case (on a cage vertex, in a face's plane, near an edge's line) are redone by
+/// mean_value_point. `scratch` holds mean_value_points_scratch_size(#C, #CF) doubles.
+inline void mean_value_points(const MeanValueCage& cage, const double* px, const double* py, const double* pz, long m,
+                              double* out, long ld, double* scratch) {
+  constexpr int L = kPointLanes;
+  const long nf = cage.nf, nc = cage.nc;
+  const PointLanes pts(px, py, pz, m);
+  const double *xs = pts.x, *ys = pts.y, *zs = pts.z;
+  double* __restrict acc = scratch;  // acc[L·j + l]: weight of cage vertex j for point l
+  std::fill(acc, acc + L * nc, 0.0);
+  alignas(64) double dmin[L], amin[L], smax[L];
+  std::fill(dmin, dmin + L, std::numeric_limits<double>::infinity());
+  std::fill(amin, amin + L, 1.0);
+  std::fill(smax, smax + L, 0.0);
+  const int* c1 = cage.corner[0].data();
+  const int* c2 = cage.corner[1].data();
+  const int* c3 = cage.corner[2].data();
+  for (long f = 0; f < nf; ++f) {
+    const double p1x = cage.p[0][f], p1y = cage.p[1][f], p1z = cage.p[2][f];
+    const double p2x = cage.p[3][f], p2y = cage.p[4][f], p2z = cage.p[5][f];
+    const double p3x = cage.p[6][f], p3y = cage.p[7][f], p3z = cage.p[8][f];
+    const double nx = cage.n[0][f], ny = cage.n[1][f], nz = cage.n[2][f];
+    double* __restrict a1 = acc + L * c1[f];  // the three corners are distinct vertices
+    double* __restrict a2 = acc + L * c2[f];
+    double* __restrict a3 = acc + L * c3[f];
+#pragma omp simd
+    for (int l = 0; l < L; ++l) {
+      double w1, w2, w3, dm, am, sp;
+      mvc_detail::face_weights(p1x - xs[l], p1y - ys[l], p1z - zs[l], p2x - xs[l], p2y - ys[l], p2z - zs[l], p3x - xs[l],
+                               p3y - ys[l], p3z - zs[l], nx, ny, nz, w1, w2, w3, dm, am, sp);
+      a1[l] += w1;
+      a2[l] += w2;
+      a3[l] += w3;
+      dmin[l] = std::min(dmin[l], dm);
+      amin[l] = std::min(amin[l], am);
+      smax[l] = std::max(smax[l], sp);
+    }
+  }
+  alignas(64) double total[L] = {};
+  for (long j = 0; j < nc; ++j) {
+#pragma omp simd
+    for (int l = 0; l < L; ++l) total[l] += acc[L * j + l];
+  }
+#pragma omp simd
+  for (int l = 0; l < L; ++l) total[l] = 1.0 / total[l];
+  for (long j = 0; j < nc; ++j) {
+#pragma omp simd
+    for (int l = 0; l < L; ++l) acc[L * j + l] *= total[l];
+    pts.store(acc + L * j, out + j * ld);
+  }
+  double* row = scratch + L * nc;
+  for (long l = 0; l < m; ++l) {
+    if (dmin[l] > 1e-12 * cage.scale && M_PI - smax[l] > 1e-12 && amin[l] >= 1e-4) continue;
+    const double x[3] = {xs[l], ys[l], zs[l]};
+    mean_value_point(cage, x, row, row + nc);
+    for (long j = 0; j < nc; ++j) out[j * ld + l] = row[j];
+  }
+}
+
 /// Mean value coordinates W (#V×#C, column-major, rows sum to 1) of the points V (#V×3) with respect
 /// to the closed, outward-oriented triangle cage C (#C×3), CF (#CF×3), on `threads` threads (0 = all).
 /// Fails on empty input or when `progress` cancels; W is then left untouched.
@@ -347,16 +433,13 @@ inline Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::Matr
   constexpr long block = 32;
   const int nthreads = resolve_thread_count(threads);
   std::vector<std::vector<double>> scratch(static_cast<size_t>(nthreads));
+  const double* X = V.data();  // column-major: x, y and z of consecutive points are consecutive
   const bool done = parallel_blocks(nv, block, nthreads, progress, [&](long b, long e, int t) {
     auto& buf = scratch[static_cast<size_t>(t)];
-    const long ns = mean_value_scratch_size(cage.nf);
-    buf.resize(static_cast<size_t>(ns + block * nc));
-    double* rows = buf.data() + ns;  // block×#C, row-major
-    for (long v = b; v < e; ++v) {
-      const double x[3] = {V(v, 0), V(v, 1), V(v, 2)};
-      mean_value_point(cage, x, rows + (v - b) * nc, buf.data());
-    }
-    store_block_columns(rows, e - b, nc, out.data(), nv, b);
+    buf.resize(static_cast<size_t>(mean_value_points_scratch_size(nc, cage.nf)));
+    for (long v = b; v < e; v += kPointLanes)
+      mean_value_points(cage, X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v), out.data() + v, nv,
+                        buf.data());
   }, kBlocksPerClaim);
   if (!done) return Status::error("cancelled");
   W.swap(out);
