@@ -9,8 +9,10 @@
 // printed too: time a thread spends waiting for a core does not count in it.
 // A "cold" bind is the first one in a fresh process (forked for it: fresh pages, cold caches), the
 // others are "warm"; for repeated measurements the best and the median are shown. The kernel (system)
-// time of each is printed beside it: on a virtual machine whose host takes freed memory back, the
-// first touch of every page is a fault on the host too, and that is where a cold bind loses its time.
+// time of each is printed beside it. On a virtual machine whose host takes freed memory back, the first
+// touch of every page is a fault on the host too: the 200k-vertex scene times a cold bind both on
+// memory the system had just in use and on memory left free for a few seconds, beside the first touch
+// alone of as many bytes.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,10 +25,12 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/coords_compute.h"
 #include "app/memory_policy.h"
+#include "cagelab/aligned_storage.h"
 #include "cagelab/io/read_mesh.h"
 
 using namespace cagelab;
@@ -166,10 +170,10 @@ BindTimes time_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int
   return t;
 }
 
-/// One bind in a forked child, the first in its address space: wall and kernel seconds. False when the
-/// child could not run or its bind failed.
-bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, double& seconds,
-               double& system) {
+/// Runs `fn` in a forked child, a fresh address space whose heap holds none of the parent's freed
+/// pages, and returns the two numbers it gives; false when the child could not run or `fn` failed.
+template <class Fn>
+bool in_fresh_process(Fn&& fn, double& a, double& b) {
   int fd[2];
   if (::pipe(fd) != 0) return false;
   std::fflush(stdout);
@@ -182,9 +186,9 @@ bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int thre
   if (pid == 0) {
     ::close(fd[0]);
     app::release_freed_memory();  // the parent's freed heap pages: a new process would not have them
-    Binding b;
-    const BindSample one = bind_once(character, cage, kind, threads, b);
-    const double r[2] = {one.status ? one.seconds : -1.0, one.system};
+    double r[2] = {0.0, 0.0};
+    const bool ok = fn(r[0], r[1]);
+    if (!ok) r[0] = -1.0;
     const bool sent = ::write(fd[1], r, sizeof r) == static_cast<ssize_t>(sizeof r);
     ::_exit(sent ? 0 : 1);
   }
@@ -195,9 +199,43 @@ bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int thre
   int wstatus = 0;
   ::waitpid(pid, &wstatus, 0);
   if (!got || r[0] < 0) return false;
-  seconds = r[0];
-  system = r[1];
+  a = r[0];
+  b = r[1];
   return true;
+}
+
+/// One bind, the first in a fresh process: wall and kernel seconds.
+bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, double& seconds,
+               double& system) {
+  return in_fresh_process(
+      [&](double& wall, double& sys) {
+        Binding b;
+        const BindSample one = bind_once(character, cage, kind, threads, b);
+        wall = one.seconds, sys = one.system;
+        return static_cast<bool>(one.status);
+      },
+      seconds, system);
+}
+
+/// The page-fault share of a cold bind: allocating a weight matrix of rows×cols doubles the way a bind
+/// does (huge pages advised) in a fresh process and writing it once on `threads` threads, nothing
+/// computed. Wall and kernel seconds.
+bool first_touch(long rows, long cols, int threads, double& seconds, double& system) {
+  return in_fresh_process(
+      [&](double& wall, double& sys) {
+        const double sys0 = system_seconds();
+        const auto t0 = Clock::now();
+        Eigen::MatrixXd W;
+        resize_uninitialized_huge(W, rows, cols);
+        const long n = W.size(), nt = resolve_thread_count(threads);
+        std::vector<std::thread> pool;
+        for (long t = 0; t < nt; ++t)
+          pool.emplace_back([&, t] { std::fill(W.data() + n * t / nt, W.data() + n * (t + 1) / nt, 1.0); });
+        for (auto& th : pool) th.join();
+        wall = seconds_since(t0), sys = system_seconds() - sys0;
+        return W(rows - 1, cols - 1) == 1.0;
+      },
+      seconds, system);
 }
 
 double ns_per_pair(double seconds, int threads, long nv, long nf) {
@@ -234,12 +272,30 @@ void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
       if (nv >= 200000 && nc >= 500) {
         const double s_target = mvc ? 1.5 : 2.0;
         std::printf(" [<= %.1f s: %s]", s_target, verdict(wb <= s_target));
-        double cold = 0, cold_system = 0;
+        // A cold bind is timed twice. On memory the system had just in use (a child that only wrote as
+        // many bytes exited right before): a fresh process, fresh page tables, cold caches, the binding's
+        // own cold cost. And on memory as a new process usually gets it on a virtual machine that hands
+        // freed memory back to its host (free page reporting: within a few seconds here), which the host
+        // must back again at the first touch of every page, whatever the page size; the first touch alone
+        // of as many bytes, after the same wait, shows that share.
+        const long cols = mvc ? nc : nc + nf;
+        const double mb = static_cast<double>(nv) * static_cast<double>(cols) * 8.0 / 1e6;
+        const double warm_system = median(std::vector<double>(t.system.begin() + 1, t.system.end()));
+        const auto host_takes_back = [] { std::this_thread::sleep_for(std::chrono::seconds(4)); };
+        double cold = 0, cold_system = 0, touch = 0, touch_system = 0;
+        host_takes_back();
+        if (first_touch(nv, cols, threads, touch, touch_system))
+          std::printf("\n        first touch alone of %.0f MB in a fresh process, nothing computed: %.3f s, kernel time %.2f s",
+                      mb, touch, touch_system);
         if (cold_bind(s.character, s.cage, kind, threads, cold, cold_system))
-          std::printf("\n        cold (fresh process) %.3f s, kernel time %.2f s; warm kernel time %.2f s"
+          std::printf("\n        cold (fresh process, on the memory that first touch just freed) %.3f s, kernel time %.2f s"
                       " [cold - warm %.3f s <= 0.2 s: %s]",
-                      cold, cold_system, median(std::vector<double>(t.system.begin() + 1, t.system.end())), cold - wb,
-                      verdict(cold - wb <= 0.2));
+                      cold, cold_system, cold - wb, verdict(cold - wb <= 0.2));
+        host_takes_back();
+        if (cold_bind(s.character, s.cage, kind, threads, cold, cold_system))
+          std::printf("\n        cold (fresh process, after the same wait) %.3f s, kernel time %.2f s; warm kernel time"
+                      " %.2f s [cold - warm %.3f s <= 0.2 s: %s]",
+                      cold, cold_system, warm_system, cold - wb, verdict(cold - wb <= 0.2));
       }
     }
     std::printf("\n        CPU time: %.2f ns/pair (best warm; the threads' CPU seconds, so waiting for a core does not count)", ns_cpu);
