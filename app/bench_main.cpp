@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -31,7 +32,9 @@
 #include "app/coords_compute.h"
 #include "app/memory_policy.h"
 #include "cagelab/aligned_storage.h"
+#include "cagelab/cage_check.h"
 #include "cagelab/io/read_mesh.h"
+#include "cagelab/weights_io.h"
 
 using namespace cagelab;
 
@@ -247,6 +250,39 @@ struct Scene {
   Mesh character, cage;
 };
 
+/// The weights file (original CageLab text layout, full precision) of a rows×cols matrix written and
+/// read back, and the outside-the-cage check of the scene's points: seconds, and whether the file read
+/// back bit for bit.
+void bench_files_and_checks(const Scene& s, long rows, long cols, int threads) {
+  std::printf("\nweights file and cage check (not counted in the peak memory above)\n");
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cagelab-bench-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const std::string path = (dir / "weights.txt").string();
+  const Eigen::MatrixXd W = Eigen::MatrixXd::Random(rows, cols);
+  auto t0 = Clock::now();
+  const Status ws = write_weights(path, W, Eigen::MatrixXd(), threads);
+  const double tw = seconds_since(t0);
+  WeightsFile r;
+  t0 = Clock::now();
+  const Status rs = ws ? read_weights(path, rows, cols, 0, r, CoordKind::MeanValue, threads) : ws;
+  const double tr = seconds_since(t0);
+  const double mb = static_cast<double>(fs::file_size(path, ec)) / 1e6, n = static_cast<double>(rows) * static_cast<double>(cols);
+  fs::remove_all(dir, ec);
+  if (!ws || !rs) {
+    std::printf("  weights file failed: %s\n", (!ws ? ws : rs).message.c_str());
+  } else {
+    const bool same = r.W.rows() == rows && r.W.cols() == cols && std::memcmp(r.W.data(), W.data(), sizeof(double) * W.size()) == 0;
+    std::printf("  %ld x %ld weights (%.0f MB of text): write %.3f s (%.1f ns per number), read %.3f s (%.1f ns per number)%s\n",
+                rows, cols, mb, tw, tw * 1e9 / n, tr, tr * 1e9 / n, same ? "" : "  [READ BACK DIFFERENT]");
+  }
+  t0 = Clock::now();
+  const long outside = count_outside(s.character.V, s.cage, nullptr, threads);
+  const double tc = seconds_since(t0);
+  std::printf("  outside-the-cage check (generalized winding number), %s: %.3f s (%ld outside)\n", s.name.c_str(), tc, outside);
+}
+
 /// One scene, both kinds: bind (cold and warm), deformation and drag timings, with targets.
 void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
   const long nv = s.character.vertex_count(), nc = s.cage.vertex_count(), nf = s.cage.face_count();
@@ -418,5 +454,6 @@ int main(int argc, char** argv) {
   }
   for (const Scene& s : scenes) bench_scene(s, nt, repeat, true);
   std::printf("\npeak memory (ru_maxrss): %.0f MB\n", peak_rss_mb());
+  bench_files_and_checks(scenes.front(), quick ? 20000 : 200000, quick ? 100 : 500, nt);
   return 0;
 }

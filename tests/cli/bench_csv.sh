@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # cagelab-bench on the bundled scene: the CSV of a single-pair run (the columns, one row per bind, the
-# scene's counts, positive finite times) for both kinds; --quick runs every scene; bad input fails
+# scene's counts, positive finite times) for both kinds; --quick runs its scenes and the weights file check; bad input fails
 # with one line naming it.
 set -euo pipefail
 bench=$(dirname "$1")/cagelab-bench
@@ -30,6 +30,10 @@ echo "$quick"
 for coords in mvc green; do
   [ "$(grep -cE "^  $coords +bind .*ns/pair/thread" <<<"$quick")" -ge 2 ] || { echo "FAIL: --quick $coords lines"; exit 1; }
 done
+
+grep -qE "^  20000 x 100 weights \([0-9]+ MB of text\): write .* read .*per number\)$" <<<"$quick" ||
+  { echo "FAIL: --quick weights file line (or the file did not read back the same)"; exit 1; }
+grep -q "outside-the-cage check" <<<"$quick" || { echo "FAIL: --quick cage check line"; exit 1; }
 
 set +e
 err=$("$bench" --mesh "$assets/nonexistent.obj" --cage "$assets/cage.obj" --coords mvc --csv 2>&1 >/dev/null)

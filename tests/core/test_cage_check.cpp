@@ -1,6 +1,5 @@
 // Cage checks: topology and orientation of hand-made and real cages, winding numbers, and the count
 // of character vertices outside a cage.
-#include <chrono>
 #include <map>
 #include <random>
 
@@ -255,21 +254,14 @@ TEST_CASE("count_outside: a cage too small leaves the corners out", "[coords]") 
   CHECK(cagelab::count_outside(inside, broken) == 1);
 }
 
-TEST_CASE("count_outside: 200k points in a 1280-face cage is fast", "[coords]") {
-#if defined(__SANITIZE_ADDRESS__) || defined(NDEBUG) == 0
-  const long n = 20000;  // sanitizer / debug builds: correctness only
-#else
-  const long n = 200000;
-#endif
+TEST_CASE("count_outside: many points in a 1280-face cage, on two threads", "[coords]") {
+  const long n = 20000;  // its speed on 200k points: cagelab-bench
   const Mesh sphere = icosphere(3);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.1, 1.1);
   Eigen::MatrixXd P(n, 3);
   for (long i = 0; i < n; ++i) P.row(i) << u(rng), u(rng), u(rng);
-  const auto t0 = std::chrono::steady_clock::now();
   const long out = cagelab::count_outside(P, sphere, nullptr, 2);
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  WARN(n << " points x " << sphere.F.rows() << " faces: " << sec << " s on 2 threads");
   // Compare with |p| < 1 away from the (polygonal) sphere's surface.
   long sure_out = 0, sure_in = 0;
   for (long i = 0; i < n; ++i) {
@@ -279,9 +271,6 @@ TEST_CASE("count_outside: 200k points in a 1280-face cage is fast", "[coords]") 
   }
   CHECK(out >= sure_out);
   CHECK(out <= n - sure_in);
-#if !defined(__SANITIZE_ADDRESS__) && defined(NDEBUG)
-  CHECK(sec < 2.0);
-#endif
 }
 
 TEST_CASE("cage check: the shared cages are closed and outward and enclose their characters", "[coords]") {

@@ -2,7 +2,6 @@
 // tool's 6-decimal layout, the sparse triple layout, and clear errors for every wrong shape.
 #include <stdlib.h>
 
-#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -209,35 +208,14 @@ TEST_CASE("weights: writer refuses mismatched or non-finite matrices", "[io]") {
   CHECK(fs::is_empty(dir.path));
 }
 
-TEST_CASE("weights: parsing is fast", "[io]") {
+TEST_CASE("weights: a file of 2M numbers round-trips bit for bit", "[io]") {
+  // Large enough for the reader's and the writer's threads to split it (their speed: cagelab-bench).
   TempDir dir;
-  const long rows = 20000, cols = 100;  // 2 M numbers
+  const long rows = 20000, cols = 100;
   const Eigen::MatrixXd W = Eigen::MatrixXd::Random(rows, cols);
-  const std::string p = dir.file("fast.txt");
-  auto t0 = std::chrono::steady_clock::now();
-  REQUIRE(cagelab::write_weights(p, W).ok);
-  auto t1 = std::chrono::steady_clock::now();
-  WeightsFile r;
-  REQUIRE(cagelab::read_weights(p, rows, cols, 0, r).ok);
-  auto t2 = std::chrono::steady_clock::now();
-  CHECK(bit_equal(r.W, W));
-  const double tw = std::chrono::duration<double>(t1 - t0).count(), tr = std::chrono::duration<double>(t2 - t1).count();
-  WARN("2M weights: write " << tw << " s, read " << tr << " s (" << tr / 2e6 * 1e9 << " ns per number)");
-  CHECK(tr < 3.0);  // generous: ~0.1 s expected in Release, more under sanitizers
-}
-
-TEST_CASE("weights: 200k x 500 file (10^8 numbers)", "[.][slow]") {
-  TempDir dir;
-  const long rows = 200000, cols = 500;
-  Eigen::MatrixXd W = Eigen::MatrixXd::Random(rows, cols);
   const std::string p = dir.file("big.txt");
-  auto t0 = std::chrono::steady_clock::now();
   REQUIRE(cagelab::write_weights(p, W).ok);
-  auto t1 = std::chrono::steady_clock::now();
   WeightsFile r;
   REQUIRE(cagelab::read_weights(p, rows, cols, 0, r).ok);
-  auto t2 = std::chrono::steady_clock::now();
   CHECK(bit_equal(r.W, W));
-  WARN("10^8 weights, " << fs::file_size(p) / 1e6 << " MB: write " << std::chrono::duration<double>(t1 - t0).count()
-                        << " s, read " << std::chrono::duration<double>(t2 - t1).count() << " s");
 }
