@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # cagelab-bench on the bundled scene: the CSV of a single-pair run (the columns, one row per bind, the
-# scene's counts, positive finite times) for both kinds; --quick runs its scenes and the weights file check; bad input fails
-# with one line naming it.
+# scene's counts, positive finite times) for both kinds; --quick runs its scenes and the weights file
+# check; bad input fails with one line naming it.
 set -euo pipefail
 bench=$(dirname "$1")/cagelab-bench
 assets=$4
