@@ -196,5 +196,8 @@ inline void report_error(AppState& s, const std::string& text) { report(s, Messa
 
 /// What the current mode does and which keys apply (the hint line).
 std::string mode_hint(const AppState& s, Mode effective);
+/// The canvas's hint line: what the mouse does in the active view (the second cage's handles in a
+/// Second cage view, else mode_hint). Defined with the comparison views (app/compare_view.cpp).
+std::string canvas_hint(const AppState& s, Mode effective);
 
 }  // namespace cagelab::app

@@ -109,6 +109,19 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   return a * 0x9E3779B97F4A7C15ull ^ (b + 0x7F4A7C15ull + (a << 6));
 }
 
+long second_selection_count(const SecondCage& c) {
+  long n = 0;
+  for (size_t i = 0; i < c.selected.size() && i < static_cast<size_t>(c.pose.rows()); ++i) n += c.selected[i] != 0;
+  return n;
+}
+
+Eigen::RowVector3d second_selection_centroid(const SecondCage& c) {
+  Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+  for (size_t i = 0; i < c.selected.size() && i < static_cast<size_t>(c.pose.rows()); ++i)
+    if (c.selected[i]) sum += c.pose.row(static_cast<Eigen::Index>(i));
+  return sum / static_cast<double>(std::max(1L, second_selection_count(c)));
+}
+
 /// The handle of the second cage under (x, y) in the active view, or -1.
 int pick_second_handle(const AppState& s, double x, double y) {
   const SecondCage& c = s.compare.second;
@@ -138,22 +151,18 @@ bool second_cage_mouse(AppState& s, double mx, double my) {
     const double dx = mx - c.second_last_x, dy = my - c.second_last_y;
     c.second_last_x = mx;
     c.second_last_y = my;
-    if (dx == 0.0 && dy == 0.0) return true;
-    Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
-    int n = 0;
-    for (size_t i = 0; i < c.second.selected.size(); ++i)
-      if (c.second.selected[i]) centre += c.second.pose.row(static_cast<Eigen::Index>(i)), ++n;
-    if (n == 0) return true;
-    centre /= n;
-    const render::Camera& cam = view_camera(s, c.active_view);
-    const double px = cam.pixel_size_at({centre[0], centre[1], centre[2]}, s.ui.canvas_height);
-    const glm::dvec3 d = (dx * cam.right() - dy * cam.up()) * px;
-    translate_second_selection(s, Eigen::RowVector3d(d.x, d.y, d.z));
+    second_cage_drag(s, dx, dy, ImGui::GetIO().KeyCtrl);  // Ctrl held: rotate
     return true;
   }
   const ImGuiIO& io = ImGui::GetIO();
-  if (s.ui.drag.active || io.WantCaptureMouse || !ImGui::IsMouseClicked(0)) return false;
+  if (s.ui.drag.active || io.WantCaptureMouse) return false;
   if (mx < 0 || my < 0 || mx >= s.ui.canvas_width || my >= s.ui.canvas_height) return false;
+  if (io.KeyCtrl && io.MouseWheel != 0.0f && second_selection_count(c.second) > 0) {  // Ctrl + wheel: scale
+    push_second_undo(s);
+    second_cage_wheel(s, io.MouseWheel);
+    return true;
+  }
+  if (!ImGui::IsMouseClicked(0)) return false;
   const int k = pick_second_handle(s, mx, my);
   if (k < 0) return false;
   if (!io.KeyShift) std::fill(c.second.selected.begin(), c.second.selected.end(), 0);
@@ -492,6 +501,44 @@ void translate_second_selection(AppState& s, const Eigen::RowVector3d& d) {
   ++c.revision;
 }
 
+bool transform_second_selection(AppState& s, const Eigen::Matrix3d& M) {
+  SecondCage& c = s.compare.second;
+  const long n = second_selection_count(c);
+  if (n == 0 || !M.allFinite()) return false;
+  const Eigen::RowVector3d centre = second_selection_centroid(c);
+  Eigen::MatrixXd moved = c.pose;
+  for (size_t i = 0; i < c.selected.size() && i < static_cast<size_t>(c.pose.rows()); ++i)
+    if (c.selected[i]) {
+      const auto r = static_cast<Eigen::Index>(i);
+      moved.row(r) = (c.pose.row(r) - centre) * M.transpose() + centre;
+    }
+  if (!moved.allFinite()) return false;
+  c.pose.swap(moved);
+  ++c.revision;
+  return true;
+}
+
+bool second_cage_drag(AppState& s, double dx, double dy, bool rotate) {
+  const SecondCage& c = s.compare.second;
+  if (second_selection_count(c) == 0 || (dx == 0.0 && dy == 0.0)) return false;
+  const render::Camera& cam = view_camera(s, s.compare.active_view);
+  const Eigen::Vector3d right(cam.right().x, cam.right().y, cam.right().z), up(cam.up().x, cam.up().y, cam.up().z);
+  if (rotate) {
+    const double k = M_PI / std::max(s.ui.canvas_height, 1);
+    return transform_second_selection(
+        s, (Eigen::AngleAxisd(dx * k, up) * Eigen::AngleAxisd(dy * k, right)).toRotationMatrix());
+  }
+  const Eigen::RowVector3d centre = second_selection_centroid(c);
+  const double px = cam.pixel_size_at({centre[0], centre[1], centre[2]}, s.ui.canvas_height);
+  translate_second_selection(s, ((dx * right - dy * up) * px).transpose());
+  return true;
+}
+
+bool second_cage_wheel(AppState& s, double notches) {
+  if (notches == 0.0 || !std::isfinite(notches)) return false;
+  return transform_second_selection(s, Eigen::Matrix3d::Identity() * std::pow(1.01, notches));
+}
+
 void request_compare_bindings(AppState& s, bool all_types) {
   if (all_types && s.has_character() && s.has_cage())
     start_compute_weights(s, std::vector<CoordKind>(std::begin(kCompareKinds), std::end(kCompareKinds)));
@@ -604,6 +651,12 @@ void wait_for_metrics(AppState& s) {
   for (MetricsEntry& e : s.compare.metrics)
     if (!e.ready && e.pending.valid()) e.pending.wait();
   collect_metrics(s);
+}
+
+std::string canvas_hint(const AppState& s, Mode effective) {
+  if (!comparing(s) || !view_uses_second_cage(s, s.compare.active_view)) return mode_hint(s, effective);
+  return "Second cage: click a handle (Shift: add to the selection) and drag it; Ctrl+drag rotates the selection, "
+         "Ctrl+wheel scales it; elsewhere the camera   |   Ctrl+Z / Ctrl+Shift+Z undo / redo its pose, P snapshot";
 }
 
 }  // namespace cagelab::app

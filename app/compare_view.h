@@ -182,6 +182,15 @@ bool undo_second_pose(AppState& s);
 bool redo_second_pose(AppState& s);
 /// Moves the selected handles of the second cage by d (world units).
 void translate_second_selection(AppState& s, const Eigen::RowVector3d& d);
+/// Maps the selected handles of the second cage by p -> c + M (p - c), c their centroid; false when
+/// nothing is selected or the result is not finite.
+bool transform_second_selection(AppState& s, const Eigen::Matrix3d& M);
+/// A mouse motion of (dx, dy) pixels in the active view on the second cage's selection: a translation
+/// in the camera plane, or with `rotate` a rotation about the selection's centroid (half a turn per
+/// view height, as for the document's handles).
+bool second_cage_drag(AppState& s, double dx, double dy, bool rotate);
+/// Wheel notches on the second cage's selection: scales it about its centroid, 1% a notch.
+bool second_cage_wheel(AppState& s, double notches);
 
 // ---- Per frame ----
 

@@ -12,7 +12,7 @@ void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   const float to_ui = static_cast<float>(1.0 / std::max(s.ui.pixel_scale, 1e-6));
 
   // Hint line.
-  const std::string hint = mode_hint(s, effective);
+  const std::string hint = canvas_hint(s, effective);
   const float wrap = hi.x - lo.x - 2.0f * style.WindowPadding.x;
   const ImVec2 size = ImGui::CalcTextSize(hint.c_str(), nullptr, false, wrap);
   const ImVec2 box0(lo.x, hi.y - size.y - 2.0f * style.FramePadding.y);

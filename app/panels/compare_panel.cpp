@@ -201,7 +201,7 @@ void draw_compare_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   }
   // Captions: above the hint line for views on the bottom row.
   const ImGuiStyle& style = ImGui::GetStyle();
-  const std::string hint_text = mode_hint(s, effective);  // as tall as draw_canvas_overlay's hint line
+  const std::string hint_text = canvas_hint(s, effective);  // as tall as draw_canvas_overlay's hint line
   const float hint =
       ImGui::CalcTextSize(hint_text.c_str(), nullptr, false, hi.x - lo.x - 2.0f * style.WindowPadding.x).y +
       2.0f * style.FramePadding.y;

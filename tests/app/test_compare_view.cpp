@@ -311,6 +311,45 @@ TEST_CASE("second cage: its own binding and pose in view 2", "[app][deform]") {
   s.view.render.draw_cage = false;
   REQUIRE(v->frame());
   CHECK(mask_difference(view_mask(s, posed, 1), view_mask(s, v->canvas_image(1, false), 1)) < 0.001);
+  // Rotating and scaling the selection (Ctrl+drag, Ctrl+wheel in its view) about its centroid; the
+  // other handles stay, and each step is undone on its own.
+  s.compare.active_view = 1;
+  CHECK(canvas_hint(s, Mode::Camera).find("Ctrl+drag rotates") != std::string::npos);
+  auto centroid = [&](const Eigen::MatrixXd& P) {
+    Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+    for (int k : paw) sum += P.row(k);
+    return Eigen::RowVector3d(sum / static_cast<double>(paw.size()));
+  };
+  const Eigen::MatrixXd before = s.compare.second.pose;
+  const Eigen::RowVector3d c0 = centroid(before);
+  push_second_undo(s);
+  REQUIRE(second_cage_drag(s, 0.0, 0.25 * s.ui.canvas_height, true));  // an eighth of a turn about the camera's right
+  const Eigen::MatrixXd turned = s.compare.second.pose;
+  CHECK((centroid(turned) - c0).norm() <= 1e-12);
+  double moved = 0;
+  for (int k : paw) {
+    CHECK(std::abs((turned.row(k) - c0).norm() - (before.row(k) - c0).norm()) <= 1e-12);
+    moved = std::max(moved, (turned.row(k) - before.row(k)).norm());
+  }
+  CHECK(moved > 0.01);
+  for (Eigen::Index i = 0; i < before.rows(); ++i)
+    if (!s.compare.second.selected[static_cast<size_t>(i)]) CHECK(turned.row(i) == before.row(i));
+  push_second_undo(s);
+  REQUIRE(second_cage_wheel(s, 10.0));
+  for (int k : paw)
+    CHECK((s.compare.second.pose.row(k) - c0).norm() == Approx(std::pow(1.01, 10.0) * (turned.row(k) - c0).norm()));
+  REQUIRE(v->frame());
+  CHECK(mask_difference(view_mask(s, posed, 1), view_mask(s, v->canvas_image(1, false), 1)) > 0.001);
+  save_window(*v, "compare_second_cage_rotated.png");
+  CHECK(undo_second_pose(s));
+  CHECK(s.compare.second.pose == turned);
+  CHECK(undo_second_pose(s));
+  CHECK(s.compare.second.pose == before);
+  CHECK(s.document.cage_pose == pose_before);
+  s.compare.second.selected.assign(s.compare.second.selected.size(), 0);
+  CHECK_FALSE(second_cage_wheel(s, 1.0));  // nothing selected: nothing to scale
+  CHECK(s.compare.second.pose == before);
+
   // A new second cage starts a new history.
   REQUIRE(redo_second_pose(s));
   REQUIRE(load_second_cage(s, dir + "/bigger.obj"));
