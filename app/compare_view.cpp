@@ -122,10 +122,11 @@ Eigen::RowVector3d second_selection_centroid(const SecondCage& c) {
   return sum / static_cast<double>(std::max(1L, second_selection_count(c)));
 }
 
-/// The handle of the second cage under (x, y) in the active view, or -1.
+/// The handle of the second cage under (x, y) in the active view, or -1. During handle_compare_input,
+/// where the active view's camera is s.view.camera.
 int pick_second_handle(const AppState& s, double x, double y) {
   const SecondCage& c = s.compare.second;
-  const render::Camera& cam = view_camera(s, s.compare.active_view);
+  const render::Camera& cam = s.view.camera;
   const double w = s.ui.canvas_width, h = s.ui.canvas_height;
   const double reach = std::max(8.0 * s.ui.pixel_scale, 1.0);
   int best = -1;
@@ -140,6 +141,23 @@ int pick_second_handle(const AppState& s, double x, double y) {
   return best;
 }
 
+/// second_cage_drag with the active view's camera given (during input it is s.view.camera).
+bool drag_second_selection(AppState& s, const render::Camera& cam, double dx, double dy, bool rotate) {
+  const SecondCage& c = s.compare.second;
+  if (second_selection_count(c) == 0 || (dx == 0.0 && dy == 0.0)) return false;
+  const Eigen::Vector3d right(cam.right().x, cam.right().y, cam.right().z), up(cam.up().x, cam.up().y, cam.up().z);
+  if (rotate) {
+    const double k = M_PI / std::max(s.ui.canvas_height, 1);
+    return transform_second_selection(
+        s, (Eigen::AngleAxisd(dx * k, up) * Eigen::AngleAxisd(dy * k, right)).toRotationMatrix());
+  }
+  const Eigen::RowVector3d centre = second_selection_centroid(c);
+  const double px = cam.pixel_size_at({centre[0], centre[1], centre[2]}, s.ui.canvas_height);
+  translate_second_selection(s, ((dx * right - dy * up) * px).transpose());
+  return true;
+}
+
+
 /// Clicks and drags on the second cage's handles in a Second cage view: true when it took the mouse.
 bool second_cage_mouse(AppState& s, double mx, double my) {
   CompareState& c = s.compare;
@@ -151,7 +169,7 @@ bool second_cage_mouse(AppState& s, double mx, double my) {
     const double dx = mx - c.second_last_x, dy = my - c.second_last_y;
     c.second_last_x = mx;
     c.second_last_y = my;
-    second_cage_drag(s, dx, dy, ImGui::GetIO().KeyCtrl);  // Ctrl held: rotate
+    drag_second_selection(s, s.view.camera, dx, dy, ImGui::GetIO().KeyCtrl);  // Ctrl held: rotate
     return true;
   }
   const ImGuiIO& io = ImGui::GetIO();
@@ -418,11 +436,17 @@ void handle_compare_input(AppState& s, double mx, double my) {
   handle_shortcuts(s, !second);
   if (second) {
     if (!second_cage_mouse(s, mx, my)) {
-      // Anything but a handle: the camera (the document's handles are not in this view).
+      // Anything but a handle: the camera, and Shift / Alt + drag a rectangle that selects / deselects
+      // the second cage's handles (the document's are not in this view).
       const Mode mode = s.ui.mode;
       s.ui.mode = Mode::Camera;
-      handle_canvas_mouse(s, mx, my);
+      const CanvasDrag before = s.ui.drag;
+      handle_canvas_mouse(s, mx, my, false);
       s.ui.mode = mode;
+      const bool selecting = before.button == 0 && (before.mode == Mode::Select || before.mode == Mode::Deselect);
+      if (before.active && selecting && !s.ui.drag.active &&
+          (before.moved || std::hypot(mx - before.start_x, my - before.start_y) > click_slop(s)))
+        select_second_in_rectangle(s, s.view.camera, before.start_x, before.start_y, mx, my, before.mode == Mode::Select);
     }
   } else {
     handle_canvas_mouse(s, mx, my);
@@ -519,19 +543,20 @@ bool transform_second_selection(AppState& s, const Eigen::Matrix3d& M) {
 }
 
 bool second_cage_drag(AppState& s, double dx, double dy, bool rotate) {
-  const SecondCage& c = s.compare.second;
-  if (second_selection_count(c) == 0 || (dx == 0.0 && dy == 0.0)) return false;
-  const render::Camera& cam = view_camera(s, s.compare.active_view);
-  const Eigen::Vector3d right(cam.right().x, cam.right().y, cam.right().z), up(cam.up().x, cam.up().y, cam.up().z);
-  if (rotate) {
-    const double k = M_PI / std::max(s.ui.canvas_height, 1);
-    return transform_second_selection(
-        s, (Eigen::AngleAxisd(dx * k, up) * Eigen::AngleAxisd(dy * k, right)).toRotationMatrix());
+  return drag_second_selection(s, view_camera(s, s.compare.active_view), dx, dy, rotate);
+}
+
+void select_second_in_rectangle(AppState& s, const render::Camera& cam, double x0, double y0, double x1, double y1,
+                                bool add) {
+  SecondCage& c = s.compare.second;
+  const double lx = std::min(x0, x1), hx = std::max(x0, x1), ly = std::min(y0, y1), hy = std::max(y0, y1);
+  for (size_t i = 0; i < c.selected.size() && i < static_cast<size_t>(c.pose.rows()); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    const glm::dvec3 q = cam.project({c.pose(r, 0), c.pose(r, 1), c.pose(r, 2)}, s.ui.canvas_width, s.ui.canvas_height);
+    if (q.z < 0 || q.z > 1 || q.x < lx || q.x > hx || q.y < ly || q.y > hy) continue;
+    c.selected[i] = add ? 1 : 0;
   }
-  const Eigen::RowVector3d centre = second_selection_centroid(c);
-  const double px = cam.pixel_size_at({centre[0], centre[1], centre[2]}, s.ui.canvas_height);
-  translate_second_selection(s, ((dx * right - dy * up) * px).transpose());
-  return true;
+  ++c.revision;
 }
 
 bool second_cage_wheel(AppState& s, double notches) {
@@ -655,8 +680,9 @@ void wait_for_metrics(AppState& s) {
 
 std::string canvas_hint(const AppState& s, Mode effective) {
   if (!comparing(s) || !view_uses_second_cage(s, s.compare.active_view)) return mode_hint(s, effective);
-  return "Second cage: click a handle (Shift: add to the selection) and drag it; Ctrl+drag rotates the selection, "
-         "Ctrl+wheel scales it; elsewhere the camera   |   Ctrl+Z / Ctrl+Shift+Z undo / redo its pose, P snapshot";
+  return "Second cage: click a handle (Shift: add to the selection) and drag it; Shift / Alt + drag selects / "
+         "deselects in a rectangle; Ctrl+drag rotates the selection, Ctrl+wheel scales it; elsewhere the camera   |   "
+         "Ctrl+Z / Ctrl+Shift+Z undo / redo its pose, P snapshot";
 }
 
 }  // namespace cagelab::app

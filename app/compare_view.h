@@ -189,6 +189,10 @@ bool transform_second_selection(AppState& s, const Eigen::Matrix3d& M);
 /// in the camera plane, or with `rotate` a rotation about the selection's centroid (half a turn per
 /// view height, as for the document's handles).
 bool second_cage_drag(AppState& s, double dx, double dy, bool rotate);
+/// Adds (or with `add` false removes) the second cage's handles whose projection with `cam` lies in
+/// the rectangle from (x0, y0) to (x1, y1) (pixels of the active view) to (from) its selection.
+void select_second_in_rectangle(AppState& s, const render::Camera& cam, double x0, double y0, double x1, double y1,
+                                bool add);
 /// Wheel notches on the second cage's selection: scales it about its centroid, 1% a notch.
 bool second_cage_wheel(AppState& s, double notches);
 

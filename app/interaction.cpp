@@ -120,7 +120,7 @@ void handle_shortcuts(AppState& s, bool document_undo) {
   if (pressed(GLFW_KEY_F1)) s.ui.show_help = !s.ui.show_help;
 }
 
-void handle_canvas_mouse(AppState& s, double mx, double my) {
+void handle_canvas_mouse(AppState& s, double mx, double my, bool select_document) {
   const ImGuiIO& io = ImGui::GetIO();
   CanvasDrag& d = s.ui.drag;
   const bool inside = mx >= 0 && my >= 0 && mx < s.ui.canvas_width && my < s.ui.canvas_height;
@@ -130,7 +130,7 @@ void handle_canvas_mouse(AppState& s, double mx, double my) {
   s.ui.mouse_x = mx;
   s.ui.mouse_y = my;
   const Mode mode = effective_mode(s, io.KeyShift, io.KeyAlt, io.KeyCtrl);
-  const double click_slop = 3.0 * s.ui.pixel_scale;
+  const double slop = click_slop(s);
 
   if (!d.active) {
     if (!s.ui.mouse_in_canvas) return;
@@ -159,7 +159,7 @@ void handle_canvas_mouse(AppState& s, double mx, double my) {
   }
 
   const double dx = mx - d.last_x, dy = my - d.last_y;
-  if (!d.moved && std::hypot(mx - d.start_x, my - d.start_y) > click_slop) d.moved = true;
+  if (!d.moved && std::hypot(mx - d.start_x, my - d.start_y) > slop) d.moved = true;
   const bool selecting = (d.mode == Mode::Select || d.mode == Mode::Deselect) && d.button == 0;
   if (dx != 0.0 || dy != 0.0) {
     if (d.button == 2 || (d.mode != Mode::Deform && d.button == 1)) {
@@ -175,7 +175,7 @@ void handle_canvas_mouse(AppState& s, double mx, double my) {
   if (io.MouseWheel != 0.0f && d.mode == Mode::Deform) deform_wheel(s, io.MouseWheel, held_axis(), d.gesture);
 
   if (!ImGui::IsMouseDown(d.button)) {
-    if (selecting) {
+    if (selecting && select_document) {
       const SelectOp op = d.mode == Mode::Select ? SelectOp::Add : SelectOp::Remove;
       if (d.moved) select_handles(s, handles_in_rectangle(s, d.start_x, d.start_y, mx, my), op);
       else {

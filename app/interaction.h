@@ -5,6 +5,9 @@
 
 namespace cagelab::app {
 
+/// How far (framebuffer pixels) the mouse may move between press and release and still click.
+inline double click_slop(const AppState& s) { return 3.0 * s.ui.pixel_scale; }
+
 /// The mode in effect: Shift held selects, Alt deselects, Ctrl deforms, from any mode.
 Mode effective_mode(const AppState& s, bool shift, bool alt, bool ctrl);
 
@@ -13,8 +16,10 @@ Mode effective_mode(const AppState& s, bool shift, bool alt, bool ctrl);
 void handle_shortcuts(AppState& s, bool document_undo = true);
 
 /// Mouse on the canvas: camera, click and rectangle selection, deformation drags, the wheel, the
-/// weight probe. `mouse_x`, `mouse_y`: framebuffer pixels from the canvas's top-left corner.
-void handle_canvas_mouse(AppState& s, double mouse_x, double mouse_y);
+/// weight probe. `mouse_x`, `mouse_y`: framebuffer pixels from the canvas's top-left corner. With
+/// `select_document` false a finished selection click or rectangle leaves the document's selection
+/// alone (a view that shows another cage selects in that cage itself).
+void handle_canvas_mouse(AppState& s, double mouse_x, double mouse_y, bool select_document = true);
 
 /// The deformation a mouse motion makes in Deform mode (the same commands the drag applies), for
 /// scripts and tests: right button translates in the camera plane, left rotates about the

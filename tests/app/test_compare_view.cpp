@@ -350,6 +350,26 @@ TEST_CASE("second cage: its own binding and pose in view 2", "[app][deform]") {
   CHECK_FALSE(second_cage_wheel(s, 1.0));  // nothing selected: nothing to scale
   CHECK(s.compare.second.pose == before);
 
+  // Rectangles (Shift / Alt + drag in its view) select and deselect the second cage's handles only:
+  // the left half of the view takes the handles left of the camera's centre plane.
+  const std::vector<std::uint8_t> doc_selected = s.ui.selected;
+  const render::Camera& cam = view_camera(s, 1);
+  const double w = s.ui.canvas_width, h = s.ui.canvas_height;
+  select_second_in_rectangle(s, cam, 0, 0, 0.5 * w, h, true);
+  long left = 0, expected = 0;
+  for (Eigen::Index i = 0; i < before.rows(); ++i) {
+    const glm::dvec3 q = cam.project({before(i, 0), before(i, 1), before(i, 2)}, w, h);
+    expected += q.x <= 0.5 * w && q.z >= 0 && q.z <= 1;
+    left += s.compare.second.selected[static_cast<size_t>(i)];
+  }
+  CHECK(left == expected);
+  CHECK(left > 0);
+  CHECK(left < before.rows());
+  select_second_in_rectangle(s, cam, w, h, 0, 0, false);  // the whole view, deselecting
+  CHECK(std::count(s.compare.second.selected.begin(), s.compare.second.selected.end(), 1) == 0);
+  CHECK(s.ui.selected == doc_selected);
+  CHECK(s.compare.second.pose == before);
+
   // A new second cage starts a new history.
   REQUIRE(redo_second_pose(s));
   REQUIRE(load_second_cage(s, dir + "/bigger.obj"));
