@@ -115,6 +115,15 @@ inline Eigen::MatrixXd mixed_points(const cagelab::Mesh& cage) {
   return X;
 }
 
+/// The cage with two more faces that repeat a vertex ((0, 0, 1) and (2, 3, 3)): no area, no weight.
+inline cagelab::Mesh with_repeated_vertex_faces(const cagelab::Mesh& cage) {
+  cagelab::Mesh m = cage;
+  m.F.conservativeResize(cage.F.rows() + 2, 3);
+  m.F.row(cage.F.rows()) << 0, 0, 1;
+  m.F.row(cage.F.rows() + 1) << 2, 3, 3;
+  return m;
+}
+
 /// The cage's vertices and the character scaled about the origin by `s`.
 inline cagelab::Mesh scaled(cagelab::Mesh m, double s) {
   m.V *= s;

@@ -225,3 +225,15 @@ TEST_CASE("Green: points evaluated together get the coordinates each gets alone"
     CHECK(st.warnings[0].find(std::to_string(outside) + " of 29") != std::string::npos);
   }
 }
+
+TEST_CASE("Green: a face that repeats a vertex changes no coordinate", "[coords]") {
+  // Such a face has no area and contributes nothing; its corners' accumulators alias, which the
+  // kernel allows. Its own psi column is 0.
+  const Mesh cage = cagelab_test::icosphere(1);
+  const Mesh extra = cagelab_test::with_repeated_vertex_faces(cage);
+  const Eigen::MatrixXd X = cagelab_test::points_inside(cage, 21, 4);
+  const GC a = green(X, cage), b = green(X, extra);
+  CHECK((b.Phi - a.Phi).cwiseAbs().maxCoeff() <= 1e-14);
+  CHECK((b.Psi.leftCols(cage.F.rows()) - a.Psi).cwiseAbs().maxCoeff() <= 1e-14);
+  CHECK(b.Psi.rightCols(2).cwiseAbs().maxCoeff() == 0.0);
+}

@@ -189,6 +189,14 @@ TEST_CASE("mean value: points evaluated together get the weights each gets alone
   }
 }
 
+TEST_CASE("mean value: a face that repeats a vertex changes no weight", "[coords]") {
+  // Such a face has no area and weight 0; its corners' accumulators alias, which the kernel allows.
+  const Mesh cage = cagelab_test::icosphere(1);
+  const Mesh extra = cagelab_test::with_repeated_vertex_faces(cage);
+  const Eigen::MatrixXd X = cagelab_test::points_inside(cage, 21, 4);
+  CHECK((mvc(X, extra) - mvc(X, cage)).cwiseAbs().maxCoeff() <= 1e-14);
+}
+
 TEST_CASE("corner gather: each cage vertex gets the sum of its corners' values", "[coords]") {
   // A fan around vertex 0 (valence 11, far above its neighbours'), plus icosphere faces: groups of
   // eight vertices with very different valences, and a vertex count that is not a multiple of eight.

@@ -430,9 +430,9 @@ inline void green_points(const GreenCage& cage, const double* px, const double* 
   const int* c2 = cage.corner[1].data();
   const int* c3 = cage.corner[2].data();
   for (long f = 0; f < nf; ++f) {
-    double* __restrict a1 = acc + L * c1[f];  // the three corners are distinct vertices
-    double* __restrict a2 = acc + L * c2[f];
-    double* __restrict a3 = acc + L * c3[f];
+    double* a1 = acc + L * c1[f];  // not restrict: a degenerate face may repeat a vertex
+    double* a2 = acc + L * c2[f];
+    double* a3 = acc + L * c3[f];
     double* __restrict pf = ps + L * f;
 #pragma omp simd
     for (int l = 0; l < L; ++l) {

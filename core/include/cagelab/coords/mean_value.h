@@ -381,9 +381,9 @@ inline void mean_value_points(const MeanValueCage& cage, const double* px, const
     const double p2x = cage.p[3][f], p2y = cage.p[4][f], p2z = cage.p[5][f];
     const double p3x = cage.p[6][f], p3y = cage.p[7][f], p3z = cage.p[8][f];
     const double nx = cage.n[0][f], ny = cage.n[1][f], nz = cage.n[2][f];
-    double* __restrict a1 = acc + L * c1[f];  // the three corners are distinct vertices
-    double* __restrict a2 = acc + L * c2[f];
-    double* __restrict a3 = acc + L * c3[f];
+    double* a1 = acc + L * c1[f];  // not restrict: a degenerate face may repeat a vertex
+    double* a2 = acc + L * c2[f];
+    double* a3 = acc + L * c3[f];
 #pragma omp simd
     for (int l = 0; l < L; ++l) {
       double w1, w2, w3, dm, am, sp;
