@@ -207,7 +207,15 @@ struct FaceArrays {
     for (int i = 0; i < 3; ++i) n[i] = c.n[i].data(), g[i] = c.g[i].data(), H[i] = c.H[i].data(), tau[i] = c.tau[i].data();
     for (int i = 0; i < 6; ++i) M[i] = c.M[i].data();
   }
+  Eigen::Vector3d corner(int k, long f) const { return {p[3 * k][f], p[3 * k + 1][f], p[3 * k + 2][f]}; }
+  Eigen::Vector3d normal(long f) const { return {n[0][f], n[1][f], n[2][f]}; }
 };
+
+/// The winding number of the cage around a point, from the sum of its faces' solid angles: 1 inside,
+/// 0 outside, in between on the cage.
+inline double winding_number(double omega_sum) { return omega_sum * (1.0 / (4.0 * M_PI)); }
+/// Inside the cage, where no frame correction is needed away from edges (green_point's test).
+inline bool strictly_inside(double w) { return std::abs(w - 1.0) <= 1e-9; }
 
 /// The closed-form terms of face f seen from the point (x0, x1, x2): ψ, the three corners' φ terms
 /// o1, o2, o3 and the signed solid angle Ω (all with their 1/(4π) but Ω), and whether an edge line
@@ -291,25 +299,12 @@ enum class GreenPointKind { Inside, Boundary, Outside };
 inline GreenPointKind green_point(const GreenCage& cage, const double* x, double* phi, double* psi, double* scratch) {
   const long nf = cage.nf;
   const double x0 = x[0], x1 = x[1], x2 = x[2];
-  const double* __restrict P1x = cage.p[0].data();
-  const double* __restrict P1y = cage.p[1].data();
-  const double* __restrict P1z = cage.p[2].data();
-  const double* __restrict P2x = cage.p[3].data();
-  const double* __restrict P2y = cage.p[4].data();
-  const double* __restrict P2z = cage.p[5].data();
-  const double* __restrict P3x = cage.p[6].data();
-  const double* __restrict P3y = cage.p[7].data();
-  const double* __restrict P3z = cage.p[8].data();
-  const double* __restrict Nx = cage.n[0].data();
-  const double* __restrict Ny = cage.n[1].data();
-  const double* __restrict Nz = cage.n[2].data();
   const green_detail::FaceArrays A(cage);
   double* __restrict o1 = scratch;
   double* __restrict o2 = scratch + nf;
   double* __restrict o3 = scratch + 2 * nf;
   double* __restrict OM = scratch + 3 * nf + 1;  // scratch[3 nf] is the corner gather's padding
   double* __restrict ps = psi;
-  constexpr double inv4pi = 1.0 / (4.0 * M_PI);
   double omega_sum = 0.0;
   double near_edge = 0.0;
 
@@ -356,13 +351,12 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
   const int* k1 = cage.corner[0].data();
   const int* k2 = cage.corner[1].data();
   const int* k3 = cage.corner[2].data();
-  const double w = omega_sum * inv4pi;  // 1 inside, 0 outside, in between on the cage
+  const double w = green_detail::winding_number(omega_sum);
   const Eigen::Vector3d X(x0, x1, x2);
   // Per face, the solid-angle terms reproduce exactly (Ω_f / 4π)·x, whatever rounding Ω_f carries, so
   // adding (1 − w) × (x in the affine frame of one face) makes Σ φ_i v_i + Σ ψ_j n_j = x exact again.
   auto add_frame = [&](long f, double k) {
-    const Eigen::Vector3d a(P1x[f], P1y[f], P1z[f]), b(P2x[f], P2y[f], P2z[f]), c(P3x[f], P3y[f], P3z[f]);
-    const Eigen::Vector3d nn(Nx[f], Ny[f], Nz[f]);
+    const Eigen::Vector3d a = A.corner(0, f), b = A.corner(1, f), c = A.corner(2, f), nn = A.normal(f);
     const Eigen::Vector3d& near = (X - a).squaredNorm() <= (X - b).squaredNorm()
                                       ? ((X - a).squaredNorm() <= (X - c).squaredNorm() ? a : c)
                                       : ((X - b).squaredNorm() <= (X - c).squaredNorm() ? b : c);
@@ -378,7 +372,7 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     phi[k3[f]] += k * l3;
     psi[f] += k * beta;
   };
-  if (std::abs(w - 1.0) <= 1e-9) {
+  if (green_detail::strictly_inside(w)) {
     // Inside. Close to an edge the faces' solid angles carry the rounding of their own frames.
     if (closest >= 0 && cage.two_area[closest] > 0) add_frame(closest, 1.0 - w);
     return GreenPointKind::Inside;
@@ -390,8 +384,7 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
   double best_d = std::numeric_limits<double>::infinity();
   bool best_prism = false;
   for (long f = 0; f < nf; ++f) {
-    const Eigen::Vector3d a(P1x[f], P1y[f], P1z[f]), b(P2x[f], P2y[f], P2z[f]), c(P3x[f], P3y[f], P3z[f]);
-    const Eigen::Vector3d nn(Nx[f], Ny[f], Nz[f]);
+    const Eigen::Vector3d a = A.corner(0, f), b = A.corner(1, f), c = A.corner(2, f), nn = A.normal(f);
     const double hh = nn.dot(X - a);  // ≥ 0 outside the face
     const Eigen::Vector3d foot = X - hh * nn;
     const Eigen::Vector3d N = (b - a).cross(c - a);
@@ -450,7 +443,7 @@ inline void green_points(const GreenCage& cage, const double* px, const double* 
   double* row_phi = scratch + L * (nc + nf);
   double* row_psi = row_phi + nc;
   for (long l = 0; l < m; ++l) {
-    if (near_edge[l] == 0 && std::abs(omega_sum[l] / (4.0 * M_PI) - 1.0) <= 1e-9) continue;  // inside, away from edges
+    if (near_edge[l] == 0 && green_detail::strictly_inside(green_detail::winding_number(omega_sum[l]))) continue;
     const double x[3] = {xs[l], ys[l], zs[l]};
     const GreenPointKind k = green_point(cage, x, row_phi, row_psi, row_psi + nf);
     outside += k == GreenPointKind::Outside;

@@ -263,6 +263,13 @@ __attribute__((always_inline)) inline void face_weights(double ax, double ay, do
   dmin = std::min(d1, std::min(d2, d3));
 }
 
+/// mean_value_point's special cases, from its reductions over the faces: on a cage vertex (a corner
+/// within 1e-12 of the cage's diagonal), in a face's plane on or inside the face (half-angle sum
+/// within 1e-12 of π), near an edge's line (a half-angle sine or cosine below 1e-4).
+inline bool on_cage_vertex(const MeanValueCage& cage, double dmin) { return dmin <= 1e-12 * cage.scale; }
+inline bool on_cage_face(double smax) { return M_PI - smax <= 1e-12; }
+inline bool near_edge_line(double amin) { return amin < 1e-4; }
+
 }  // namespace mvc_detail
 
 /// Doubles of scratch space mean_value_point needs for a cage of `nf` faces.
@@ -304,7 +311,7 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
 
   std::fill(w, w + nc, 0.0);
   // On (or within rounding of) a cage vertex: that vertex's weight is 1.
-  if (dmin <= 1e-12 * cage.scale) {
+  if (mvc_detail::on_cage_vertex(cage, dmin)) {
     long best = 0;
     double bd = std::numeric_limits<double>::infinity();
     for (long j = 0; j < nc; ++j) {
@@ -317,7 +324,7 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
   // In the plane of a face to rounding (det[u1 u2 u3] ≤ 1e-12) and inside it or on its edge (half-angle
   // sum within 1e-12 of π): that triangle's barycentric coordinates, which are then correct to ~1e-12 of
   // its size. Farther off the plane the face's weights grow like 1/distance and dominate by themselves.
-  if (M_PI - smax <= 1e-12) {
+  if (mvc_detail::on_cage_face(smax)) {
     long best = 0;
     double bs = -1;
     for (long f = 0; f < nf; ++f) {
@@ -337,7 +344,7 @@ inline void mean_value_point(const MeanValueCage& cage, const double* x, double*
     return;
   }
   // Within 1e-4 (relative) of an edge's line, redo those few faces in long double.
-  if (amin < 1e-4) {
+  if (mvc_detail::near_edge_line(amin)) {
     for (long f = 0; f < nf; ++f) {
       if (mvc_detail::min_half_angle_trig(cage, f, x) >= 1e-4) continue;
       double wf[3];
@@ -411,7 +418,9 @@ inline void mean_value_points(const MeanValueCage& cage, const double* px, const
   }
   double* row = scratch + L * nc;
   for (long l = 0; l < m; ++l) {
-    if (dmin[l] > 1e-12 * cage.scale && M_PI - smax[l] > 1e-12 && amin[l] >= 1e-4) continue;
+    if (!mvc_detail::on_cage_vertex(cage, dmin[l]) && !mvc_detail::on_cage_face(smax[l]) &&
+        !mvc_detail::near_edge_line(amin[l]))
+      continue;
     const double x[3] = {xs[l], ys[l], zs[l]};
     mean_value_point(cage, x, row, row + nc);
     for (long j = 0; j < nc; ++j) out[j * ld + l] = row[j];
