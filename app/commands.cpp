@@ -62,14 +62,21 @@ Eigen::MatrixXd selected_positions(const AppState& s, const std::vector<int>& se
   return P;
 }
 
+}  // namespace
+
+Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::Matrix3d& M) {
+  const Eigen::RowVector3d c = P.colwise().mean();
+  return ((P.rowwise() - c) * M.transpose()).rowwise() + c;
+}
+
+namespace {
+
 /// Maps the selected handles' positions by p -> centre + M (p - centre).
 bool transform_selection(AppState& s, const Eigen::Matrix3d& M, Change& ch) {
   if (!pose_editable(s)) return false;
   const std::vector<int> sel = selected_handles(s);
   if (sel.empty()) return false;
-  Eigen::MatrixXd P = selected_positions(s, sel);
-  const Eigen::RowVector3d c = P.colwise().mean();
-  P = ((P.rowwise() - c) * M.transpose()).rowwise() + c;
+  const Eigen::MatrixXd P = transform_about_centroid(selected_positions(s, sel), M);
   if (!P.allFinite()) return false;
   move_pose(s, sel, P, ch);
   return true;

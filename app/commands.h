@@ -108,6 +108,8 @@ void deselect_all(AppState& s);
 std::vector<int> selected_handles(const AppState& s);
 /// Mean of the selected handles' current positions (zero when none).
 Eigen::RowVector3d selection_centroid(const AppState& s);
+/// The rows p of P mapped by p -> c + M (p - c), c their mean.
+Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::Matrix3d& M);
 
 // ---- Files (errors go to report(); a failed load changes nothing) ----
 

@@ -11,6 +11,7 @@
 #include "app/app_state.h"
 #include "app/commands.h"
 #include "app/interaction.h"
+#include "app/picking.h"
 #include "cagelab/binding.h"
 
 namespace cagelab::app {
@@ -145,18 +146,13 @@ int pick_second_handle(const AppState& s, double x, double y) {
 bool drag_second_selection(AppState& s, const render::Camera& cam, double dx, double dy, bool rotate) {
   const SecondCage& c = s.compare.second;
   if (second_selection_count(c) == 0 || (dx == 0.0 && dy == 0.0)) return false;
+  if (rotate) return transform_second_selection(s, drag_rotation(cam, dx, dy, s.ui.canvas_height));
   const Eigen::Vector3d right(cam.right().x, cam.right().y, cam.right().z), up(cam.up().x, cam.up().y, cam.up().z);
-  if (rotate) {
-    const double k = M_PI / std::max(s.ui.canvas_height, 1);
-    return transform_second_selection(
-        s, (Eigen::AngleAxisd(dx * k, up) * Eigen::AngleAxisd(dy * k, right)).toRotationMatrix());
-  }
   const Eigen::RowVector3d centre = second_selection_centroid(c);
   const double px = cam.pixel_size_at({centre[0], centre[1], centre[2]}, s.ui.canvas_height);
   translate_second_selection(s, ((dx * right - dy * up) * px).transpose());
   return true;
 }
-
 
 /// Clicks and drags on the second cage's handles in a Second cage view: true when it took the mouse.
 bool second_cage_mouse(AppState& s, double mx, double my) {
@@ -440,13 +436,9 @@ void handle_compare_input(AppState& s, double mx, double my) {
       // the second cage's handles (the document's are not in this view).
       const Mode mode = s.ui.mode;
       s.ui.mode = Mode::Camera;
-      const CanvasDrag before = s.ui.drag;
-      handle_canvas_mouse(s, mx, my, false);
+      const std::optional<SelectionRectangle> r = handle_canvas_mouse(s, mx, my, false);
       s.ui.mode = mode;
-      const bool selecting = before.button == 0 && (before.mode == Mode::Select || before.mode == Mode::Deselect);
-      if (before.active && selecting && !s.ui.drag.active &&
-          (before.moved || std::hypot(mx - before.start_x, my - before.start_y) > click_slop(s)))
-        select_second_in_rectangle(s, s.view.camera, before.start_x, before.start_y, mx, my, before.mode == Mode::Select);
+      if (r) select_second_in_rectangle(s, s.view.camera, r->x0, r->y0, r->x1, r->y1, r->add);
     }
   } else {
     handle_canvas_mouse(s, mx, my);
@@ -527,17 +519,13 @@ void translate_second_selection(AppState& s, const Eigen::RowVector3d& d) {
 
 bool transform_second_selection(AppState& s, const Eigen::Matrix3d& M) {
   SecondCage& c = s.compare.second;
-  const long n = second_selection_count(c);
-  if (n == 0 || !M.allFinite()) return false;
-  const Eigen::RowVector3d centre = second_selection_centroid(c);
-  Eigen::MatrixXd moved = c.pose;
+  std::vector<Eigen::Index> rows;
   for (size_t i = 0; i < c.selected.size() && i < static_cast<size_t>(c.pose.rows()); ++i)
-    if (c.selected[i]) {
-      const auto r = static_cast<Eigen::Index>(i);
-      moved.row(r) = (c.pose.row(r) - centre) * M.transpose() + centre;
-    }
-  if (!moved.allFinite()) return false;
-  c.pose.swap(moved);
+    if (c.selected[i]) rows.push_back(static_cast<Eigen::Index>(i));
+  if (rows.empty() || !M.allFinite()) return false;
+  const Eigen::MatrixXd P = transform_about_centroid(c.pose(rows, Eigen::all), M);
+  if (!P.allFinite()) return false;
+  c.pose(rows, Eigen::all) = P;
   ++c.revision;
   return true;
 }
@@ -549,19 +537,14 @@ bool second_cage_drag(AppState& s, double dx, double dy, bool rotate) {
 void select_second_in_rectangle(AppState& s, const render::Camera& cam, double x0, double y0, double x1, double y1,
                                 bool add) {
   SecondCage& c = s.compare.second;
-  const double lx = std::min(x0, x1), hx = std::max(x0, x1), ly = std::min(y0, y1), hy = std::max(y0, y1);
-  for (size_t i = 0; i < c.selected.size() && i < static_cast<size_t>(c.pose.rows()); ++i) {
-    const auto r = static_cast<Eigen::Index>(i);
-    const glm::dvec3 q = cam.project({c.pose(r, 0), c.pose(r, 1), c.pose(r, 2)}, s.ui.canvas_width, s.ui.canvas_height);
-    if (q.z < 0 || q.z > 1 || q.x < lx || q.x > hx || q.y < ly || q.y > hy) continue;
-    c.selected[i] = add ? 1 : 0;
-  }
+  for (int i : points_in_rectangle(cam, s, c.pose, x0, y0, x1, y1))
+    if (static_cast<size_t>(i) < c.selected.size()) c.selected[static_cast<size_t>(i)] = add ? 1 : 0;
   ++c.revision;
 }
 
 bool second_cage_wheel(AppState& s, double notches) {
   if (notches == 0.0 || !std::isfinite(notches)) return false;
-  return transform_second_selection(s, Eigen::Matrix3d::Identity() * std::pow(1.01, notches));
+  return transform_second_selection(s, Eigen::Matrix3d::Identity() * wheel_scale(notches));
 }
 
 void request_compare_bindings(AppState& s, bool all_types) {

@@ -67,16 +67,22 @@ bool deform_drag(AppState& s, int button, double dx, double dy, int axis, std::u
   else if (axis == 2)
     R = Eigen::AngleAxisd(-dx * k, forward).toRotationMatrix();
   else
-    R = Eigen::AngleAxisd(dx * k, up).toRotationMatrix() * Eigen::AngleAxisd(dy * k, right).toRotationMatrix();
+    R = drag_rotation(cam, dx, dy, s.ui.canvas_height);
   const Eigen::AngleAxisd aa(R);
   if (aa.angle() == 0.0) return false;
   return apply(s, RotateSelection{aa.axis(), aa.angle()}, gesture);
 }
 
+Eigen::Matrix3d drag_rotation(const render::Camera& cam, double dx, double dy, int canvas_height) {
+  const double k = kPi / std::max(canvas_height, 1);
+  return Eigen::AngleAxisd(dx * k, to_eigen(cam.up())).toRotationMatrix() *
+         Eigen::AngleAxisd(dy * k, to_eigen(cam.right())).toRotationMatrix();
+}
+
 bool deform_wheel(AppState& s, double notches, int axis, std::uint64_t gesture) {
   if (selected_handles(s).empty() || notches == 0.0) return false;
   ScaleSelection cmd;
-  cmd.factor = std::pow(1.01, notches);
+  cmd.factor = wheel_scale(notches);
   if (axis >= 0) cmd.axis = camera_axis(s, axis);
   return apply(s, cmd, gesture);
 }
@@ -120,7 +126,7 @@ void handle_shortcuts(AppState& s, bool document_undo) {
   if (pressed(GLFW_KEY_F1)) s.ui.show_help = !s.ui.show_help;
 }
 
-void handle_canvas_mouse(AppState& s, double mx, double my, bool select_document) {
+std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, double my, bool select_document) {
   const ImGuiIO& io = ImGui::GetIO();
   CanvasDrag& d = s.ui.drag;
   const bool inside = mx >= 0 && my >= 0 && mx < s.ui.canvas_width && my < s.ui.canvas_height;
@@ -130,10 +136,10 @@ void handle_canvas_mouse(AppState& s, double mx, double my, bool select_document
   s.ui.mouse_x = mx;
   s.ui.mouse_y = my;
   const Mode mode = effective_mode(s, io.KeyShift, io.KeyAlt, io.KeyCtrl);
-  const double slop = click_slop(s);
+  const double click_slop = 3.0 * s.ui.pixel_scale;
 
   if (!d.active) {
-    if (!s.ui.mouse_in_canvas) return;
+    if (!s.ui.mouse_in_canvas) return std::nullopt;
     for (int b = 0; b < 3; ++b) {
       if (!ImGui::IsMouseClicked(b)) continue;
       d = CanvasDrag{};
@@ -155,11 +161,11 @@ void handle_canvas_mouse(AppState& s, double mx, double my, bool select_document
     if (!d.active && s.view.render.show_weights && s.view.weight_probe && s.scene.binding &&
         (mx != old_x || my != old_y || s.ui.probe_vertex < 0))
       s.ui.probe_vertex = probe_vertex(s, mx, my);
-    return;
+    return std::nullopt;
   }
 
   const double dx = mx - d.last_x, dy = my - d.last_y;
-  if (!d.moved && std::hypot(mx - d.start_x, my - d.start_y) > slop) d.moved = true;
+  if (!d.moved && std::hypot(mx - d.start_x, my - d.start_y) > click_slop) d.moved = true;
   const bool selecting = (d.mode == Mode::Select || d.mode == Mode::Deselect) && d.button == 0;
   if (dx != 0.0 || dy != 0.0) {
     if (d.button == 2 || (d.mode != Mode::Deform && d.button == 1)) {
@@ -174,8 +180,11 @@ void handle_canvas_mouse(AppState& s, double mx, double my, bool select_document
   d.last_y = my;
   if (io.MouseWheel != 0.0f && d.mode == Mode::Deform) deform_wheel(s, io.MouseWheel, held_axis(), d.gesture);
 
+  std::optional<SelectionRectangle> finished;
   if (!ImGui::IsMouseDown(d.button)) {
-    if (selecting && select_document) {
+    if (selecting && !select_document) {
+      if (d.moved) finished = SelectionRectangle{d.start_x, d.start_y, mx, my, d.mode == Mode::Select};
+    } else if (selecting) {
       const SelectOp op = d.mode == Mode::Select ? SelectOp::Add : SelectOp::Remove;
       if (d.moved) select_handles(s, handles_in_rectangle(s, d.start_x, d.start_y, mx, my), op);
       else {
@@ -185,6 +194,7 @@ void handle_canvas_mouse(AppState& s, double mx, double my, bool select_document
     }
     d = CanvasDrag{};
   }
+  return finished;
 }
 
 }  // namespace cagelab::app

@@ -38,14 +38,18 @@ int pick_handle(const AppState& s, double x, double y) {
 }
 
 std::vector<int> handles_in_rectangle(const AppState& s, double x0, double y0, double x1, double y1) {
+  if (!s.has_cage()) return {};
+  return points_in_rectangle(s.view.camera, s, s.document.cage_pose, x0, y0, x1, y1);
+}
+
+std::vector<int> points_in_rectangle(const render::Camera& cam, const AppState& s, const Eigen::MatrixXd& P, double x0,
+                                     double y0, double x1, double y1) {
   std::vector<int> out;
-  if (!s.has_cage()) return out;
   const double lx = std::min(x0, x1), hx = std::max(x0, x1), ly = std::min(y0, y1), hy = std::max(y0, y1);
-  const Eigen::MatrixXd& C = s.document.cage_pose;
-  for (long i = 0; i < C.rows(); ++i) {
-    const Eigen::Vector3d q = project_to_canvas(s, C.row(i));
-    if (q.z() < 0.0 || q.z() > 1.0) continue;
-    if (q.x() >= lx && q.x() <= hx && q.y() >= ly && q.y() <= hy) out.push_back(static_cast<int>(i));
+  for (long i = 0; i < P.rows(); ++i) {
+    const glm::dvec3 q = cam.project(to_glm(P.row(i)), s.ui.canvas_width, s.ui.canvas_height);
+    if (q.z < 0.0 || q.z > 1.0) continue;
+    if (q.x >= lx && q.x <= hx && q.y >= ly && q.y <= hy) out.push_back(static_cast<int>(i));
   }
   return out;
 }

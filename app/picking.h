@@ -13,6 +13,9 @@ namespace cagelab::app {
 int pick_handle(const AppState& s, double x, double y);
 /// Handles whose centres project inside the rectangle spanned by the two corners (in front of the eye).
 std::vector<int> handles_in_rectangle(const AppState& s, double x0, double y0, double x1, double y1);
+/// The same for the points P (#P×3) seen by `cam` in a canvas of the UI state's size.
+std::vector<int> points_in_rectangle(const render::Camera& cam, const AppState& s, const Eigen::MatrixXd& P, double x0,
+                                     double y0, double x1, double y1);
 /// The character vertex nearest to where the ray through (x, y) first hits the shown surface; -1 on a miss.
 int probe_vertex(const AppState& s, double x, double y);
 /// Screen position of a world point (x, y in canvas pixels, z depth in [0, 1]).
