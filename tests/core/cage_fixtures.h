@@ -105,7 +105,7 @@ inline Eigen::MatrixXd mixed_points(const cagelab::Mesh& cage) {
   Eigen::MatrixXd X = points_inside(cage, 29, 11);
   const Eigen::RowVector3d a = cage.V.row(cage.F(0, 0)), b = cage.V.row(cage.F(0, 1)), c = cage.V.row(cage.F(0, 2));
   const Eigen::RowVector3d n = (b - a).cross(c - a).normalized();  // outward
-  const double L = (cage.V.colwise().maxCoeff() - cage.V.colwise().minCoeff()).norm();
+  const double L = cagelab::bbox_diagonal(cage.V);
   X.row(2) = a;
   X.row(5) = 0.6 * a + 0.4 * b;
   X.row(9) = 0.2 * a + 0.3 * b + 0.5 * c;
