@@ -15,7 +15,7 @@ add_executable(cagelab main.cpp)
 target_link_libraries(cagelab PRIVATE cagelab_app)
 set_target_properties(cagelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-add_executable(cagelab-bench bench_main.cpp)
+add_executable(cagelab-bench bench/bench_main.cpp)
 target_link_libraries(cagelab-bench PRIVATE cagelab_app)
 set_target_properties(cagelab-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -1,6 +1,6 @@
 // Entry point: the command line chooses between the viewer's GLFW loop and the batch commands.
-#include "app/cli.h"
-#include "app/memory_policy.h"
+#include "app/cli/cli.h"
+#include "app/state/memory_policy.h"
 
 int main(int argc, char** argv) {
   cagelab::app::keep_freed_memory_for_reuse();

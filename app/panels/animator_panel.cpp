@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <string>
 
-#include "app/animation_state.h"
-#include "app/commands.h"
+#include "app/state/animation_state.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
-#include "app/video_export.h"
+#include "app/io/video_export.h"
 
 namespace cagelab::app {
 namespace {

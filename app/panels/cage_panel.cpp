@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
-#include "app/session.h"
+#include "app/state/session.h"
 
 namespace cagelab::app {
 

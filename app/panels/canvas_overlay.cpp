@@ -1,6 +1,6 @@
 // Drawn over the canvas: the hint line at the bottom, the weight legend, the selection rectangle,
 // the weight probe's tooltip and the binding progress.
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
 
 namespace cagelab::app {

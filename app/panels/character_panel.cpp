@@ -1,9 +1,9 @@
 // Character panel: load / save, shading, colour, wireframe, the weight view with its legend and probe.
 #include <filesystem>
 
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
-#include "app/session.h"
+#include "app/state/session.h"
 #include "render/colormap.h"
 
 namespace cagelab::app {

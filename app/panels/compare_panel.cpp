@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
 
 namespace cagelab::app {

@@ -3,11 +3,11 @@
 // offer to recover an autosave.
 #include <filesystem>
 
-#include "app/animation_state.h"
-#include "app/commands.h"
+#include "app/state/animation_state.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
-#include "app/scene_input.h"
-#include "app/session.h"
+#include "app/cli/scene_input.h"
+#include "app/state/session.h"
 
 namespace cagelab::app {
 

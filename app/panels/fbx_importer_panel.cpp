@@ -3,10 +3,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "app/commands.h"
-#include "app/fbx_importer_state.h"
+#include "app/state/commands.h"
+#include "app/state/fbx_importer_state.h"
 #include "app/panels/panels.h"
-#include "app/session.h"
+#include "app/state/session.h"
 
 namespace cagelab::app {
 

@@ -1,9 +1,9 @@
 // The menu bar: File, Edit, View, Help.
 #include <filesystem>
 
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
-#include "app/session.h"
+#include "app/state/session.h"
 
 namespace cagelab::app {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
 
 namespace cagelab::app {

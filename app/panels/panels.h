@@ -4,7 +4,7 @@
 // commands of commands.h.
 #include <imgui.h>
 
-#include "app/app_state.h"
+#include "app/state/app_state.h"
 
 namespace cagelab::app {
 

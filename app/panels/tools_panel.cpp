@@ -2,7 +2,7 @@
 // save / load / copy / paste, snapshots.
 #include <filesystem>
 
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "app/panels/panels.h"
 
 namespace cagelab::app {

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "app/commands.h"
+#include "app/state/commands.h"
 #include "cagelab/binding.h"
 #include "cagelab/io/read_mesh.h"
 #include "test_util.h"

@@ -8,10 +8,10 @@
 #include <functional>
 #include <thread>
 
-#include "app/animation_state.h"
+#include "app/state/animation_state.h"
 #include "app/app_test_util.h"
-#include "app/commands.h"
-#include "app/video_export.h"
+#include "app/state/commands.h"
+#include "app/io/video_export.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "app/panels/panels.h"
-#include "app/viewer.h"
+#include "app/viewer/viewer.h"
 #include "cagelab/io/write_mesh.h"
 #include "cagelab/metrics.h"
 #include "render/canvas.h"

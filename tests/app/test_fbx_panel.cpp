@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "app/app_test_util.h"
-#include "app/commands.h"
-#include "app/fbx_importer_state.h"
-#include "app/scene_import.h"
+#include "app/state/commands.h"
+#include "app/state/fbx_importer_state.h"
+#include "app/io/scene_import.h"
 
 using namespace cagelab;
 using namespace cagelab::app;

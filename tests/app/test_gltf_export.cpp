@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/gltf_export.h"
+#include "app/io/gltf_export.h"
 #include "cagelab/binding.h"
 #include "cagelab/keyframe_track.h"
 #include "test_util.h"

@@ -9,10 +9,10 @@
 #include <GLFW/glfw3.h>
 #include <imgui_internal.h>
 
-#include "app/animation_state.h"
-#include "app/fbx_importer_state.h"
-#include "app/scene_import.h"
-#include "app/viewer.h"
+#include "app/state/animation_state.h"
+#include "app/state/fbx_importer_state.h"
+#include "app/io/scene_import.h"
+#include "app/viewer/viewer.h"
 #include "render/image.h"
 #include "viewer_test_util.h"
 

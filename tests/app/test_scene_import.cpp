@@ -12,8 +12,8 @@
 #include <memory>
 #include <sstream>
 
-#include "app/scene_import.h"
-#include "app/scene_input.h"
+#include "app/io/scene_import.h"
+#include "app/cli/scene_input.h"
 #include "cagelab/io/read_obj.h"
 #include "test_util.h"
 

@@ -16,11 +16,11 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "app/animation_state.h"
+#include "app/state/animation_state.h"
 #include "app/panels/panels.h"
-#include "app/scene_import.h"
-#include "app/session.h"
-#include "app/viewer.h"
+#include "app/io/scene_import.h"
+#include "app/state/session.h"
+#include "app/viewer/viewer.h"
 #include "app_test_util.h"
 #include "render/canvas.h"
 #include <imgui.h>

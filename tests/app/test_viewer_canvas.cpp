@@ -2,7 +2,7 @@
 // weight view should be. Skips (with a message) when no OpenGL 3.3 context can be created.
 #include <filesystem>
 
-#include "app/picking.h"
+#include "app/viewer/picking.h"
 #include "cagelab/cage_check.h"
 #include "app_test_util.h"
 #include "render/canvas.h"

@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/interaction.h"
-#include "app/picking.h"
-#include "app/settings.h"
-#include "app/viewer.h"
+#include "app/viewer/interaction.h"
+#include "app/viewer/picking.h"
+#include "app/state/settings.h"
+#include "app/viewer/viewer.h"
 #include "app_test_util.h"
 
 using namespace cagelab;

@@ -6,7 +6,7 @@
 #include <GLFW/glfw3.h>
 
 #include "app/panels/panels.h"
-#include "app/viewer.h"
+#include "app/viewer/viewer.h"
 #include "viewer_test_util.h"
 #include "render/canvas.h"
 #include "render/gl_context.h"

@@ -5,11 +5,11 @@
 #include <fstream>
 #include <functional>
 
-#include "app/animation_state.h"
+#include "app/state/animation_state.h"
 #include "app/app_test_util.h"
-#include "app/commands.h"
-#include "app/gltf_export.h"
-#include "app/session.h"
+#include "app/state/commands.h"
+#include "app/io/gltf_export.h"
+#include "app/state/session.h"
 #include "cagelab/io/atomic_write.h"
 #include "test_util.h"
 

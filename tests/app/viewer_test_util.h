@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "app/viewer.h"
+#include "app/viewer/viewer.h"
 #include "app_test_util.h"
 
 namespace cagelab_test {

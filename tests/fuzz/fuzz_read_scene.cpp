@@ -1,4 +1,4 @@
-// libFuzzer target: the project's own readers of stored scene geometry (app/scene_import.cpp), which
+// libFuzzer target: the project's own readers of stored scene geometry (app/io/scene_import.cpp), which
 // run on every FBX and Collada file before assimp's result is used: the FBX node parser (ASCII and
 // binary, zlib-compressed arrays) and the Collada <mesh> reader. The same bytes go to both. A failed
 // read leaves the output untouched; a successful one gives meshes whose corner indices are all in
@@ -10,7 +10,7 @@
 #include <vector>
 
 // The readers' translation unit, compiled into the target (linked with assimp and zlib).
-#include "app/scene_import.cpp"
+#include "app/io/scene_import.cpp"
 
 using cagelab::app::StoredPolygonMesh;
 

@@ -1,4 +1,4 @@
-// libFuzzer target: the session reader (app/session_file.cpp, compiled alone with nlohmann-json and
+// libFuzzer target: the session reader (app/io/session_file.cpp, compiled alone with nlohmann-json and
 // the core) on in-memory text, paths taken relative to tests/data. A failed read leaves the output
 // untouched; a successful one has a finite pose and keyframes of one size, sorted, and writing it
 // back reads the same numbers bit for bit.
@@ -8,7 +8,7 @@
 #include <string>
 
 // The reader's one translation unit, compiled into the target (the app library is not needed).
-#include "app/session_file.cpp"
+#include "app/io/session_file.cpp"
 
 #ifndef CAGELAB_TEST_DATA
 #define CAGELAB_TEST_DATA "tests/data"

@@ -5,8 +5,8 @@
 #   tests/fuzz/run.sh [SECONDS] [TARGET...]
 #
 # TARGET is one of obj off ply weights animation session camera scene (default: all). The session target
-# includes app/session_file.cpp and the camera target render/camera.cpp, which need nlohmann-json (and
-# GLM) and the core only; the scene target includes app/scene_import.cpp (assimp, zlib). Exits 0 when every target ran its
+# includes app/io/session_file.cpp and the camera target render/camera.cpp, which need nlohmann-json (and
+# GLM) and the core only; the scene target includes app/io/scene_import.cpp (assimp, zlib). Exits 0 when every target ran its
 # time without a crash, 1 when one crashed (the reproducer path is printed), 2 on a build error.
 # Environment: CXX (default clang++-14 or clang++), FUZZ_JOBS (parallel builds and runs, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).

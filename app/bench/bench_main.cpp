@@ -1,0 +1,459 @@
+// cagelab-bench: binding and deformation timings for mean value and Green coordinates.
+//
+//   cagelab-bench                      full run on generated scenes (and ../shared/data/ogre if present)
+//   cagelab-bench --quick              the same on small scenes, a few seconds
+//   cagelab-bench --mesh M --cage C --coords mvc|green [--threads N] [--repeat K] --csv
+//
+// Times are wall-clock seconds; "ns/pair" is seconds × threads / (#vertices × #cage faces), i.e. the
+// cost of one (vertex, face) evaluation on one thread. The same figure from the process's CPU time is
+// printed too: time a thread spends waiting for a core does not count in it.
+// A "cold" bind is the first one in a fresh process (forked for it: fresh pages, cold caches), the
+// others are "warm"; for repeated measurements the best and the median are shown. The kernel (system)
+// time of each is printed beside it. On a virtual machine whose host takes freed memory back, the first
+// touch of every page is a fault on the host too: the 200k-vertex scene times a cold bind both on
+// memory the system had just in use and on memory left free for a few seconds, beside the first touch
+// alone of as many bytes.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/state/coords_compute.h"
+#include "app/state/memory_policy.h"
+#include "cagelab/aligned_storage.h"
+#include "cagelab/cage_check.h"
+#include "cagelab/io/read_mesh.h"
+#include "cagelab/weights_io.h"
+
+using namespace cagelab;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double best(std::vector<double> v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// System (kernel) CPU time of the whole process, in seconds.
+double system_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+}
+
+/// User + system CPU time of the whole process (all threads), in seconds.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KB on Linux
+}
+
+const char* verdict(bool ok) { return ok ? "PASS" : "MISS"; }
+
+/// Smooth radial bump in [-1, 1] used to make the generated cages non-convex.
+double bump(const Eigen::Vector3d& d) { return std::sin(4.0 * d.x() + 1.0) * std::cos(3.0 * d.y()) * std::sin(2.0 * d.z() + 0.5); }
+
+/// A closed UV sphere with `lat` rings and `lon` segments (2 + (lat−1)·lon vertices), radius 1 ± 10%.
+Mesh uv_cage(int lat, int lon) {
+  std::vector<Eigen::Vector3d> P;
+  std::vector<Eigen::Vector3i> T;
+  P.emplace_back(0, 0, 1);
+  for (int i = 1; i < lat; ++i)
+    for (int j = 0; j < lon; ++j) {
+      const double th = M_PI * i / lat, ph = 2 * M_PI * j / lon;
+      P.emplace_back(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+    }
+  P.emplace_back(0, 0, -1);
+  const int south = static_cast<int>(P.size()) - 1;
+  auto id = [&](int i, int j) { return 1 + (i - 1) * lon + (j % lon); };
+  for (int j = 0; j < lon; ++j) T.emplace_back(0, id(1, j), id(1, j + 1));
+  for (int i = 1; i < lat - 1; ++i)
+    for (int j = 0; j < lon; ++j) {
+      T.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
+      T.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+    }
+  for (int j = 0; j < lon; ++j) T.emplace_back(south, id(lat - 1, j + 1), id(lat - 1, j));
+  Mesh m;
+  m.V.resize(static_cast<Eigen::Index>(P.size()), 3);
+  for (size_t i = 0; i < P.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = (P[i] * (1.0 + 0.1 * bump(P[i]))).transpose();
+  m.F.resize(static_cast<Eigen::Index>(T.size()), 3);
+  for (size_t i = 0; i < T.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = T[i].transpose();
+  m.polygon_count = m.F.rows();
+  return m;
+}
+
+/// `n` points filling a blob that follows the cage's bumps at 80% of its radius.
+Mesh blob_character(long n, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Mesh m;
+  m.V.resize(n, 3);
+  for (long i = 0; i < n; ++i) {
+    Eigen::Vector3d d(g(rng), g(rng), g(rng));
+    d.normalize();
+    const double r = 0.8 * (1.0 + 0.1 * bump(d)) * std::cbrt(u(rng));
+    m.V.row(i) = (r * d).transpose();
+  }
+  m.F.resize(0, 3);
+  return m;
+}
+
+Eigen::MatrixXd random_pose(const Mesh& cage, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  Eigen::MatrixXd P = cage.V;
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    for (int d = 0; d < 3; ++d) P(i, d) += u(rng);
+  return P;
+}
+
+/// One bind into `out`: its status, wall seconds, process CPU seconds (all threads) and kernel seconds.
+struct BindSample {
+  Status status;
+  double seconds = 0, cpu = 0, system = 0;
+};
+
+BindSample bind_once(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, Binding& out) {
+  BindOptions opt;
+  opt.threads = threads;
+  BindSample r;
+  const auto t0 = Clock::now();
+  const double c0 = cpu_seconds(), k0 = system_seconds();
+  r.status = app::compute_binding(character, cage, kind, out, {}, opt);
+  r.seconds = seconds_since(t0);
+  r.cpu = cpu_seconds() - c0;
+  r.system = system_seconds() - k0;
+  return r;
+}
+
+struct BindTimes {
+  std::vector<double> seconds;  // [0] is the first bind of this scene
+  std::vector<double> cpu;      // process CPU seconds of each bind (all threads)
+  std::vector<double> system;   // of which in the kernel
+  Status status;
+};
+
+BindTimes time_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, int repeat,
+                    Binding* keep = nullptr) {
+  BindTimes t;
+  for (int r = 0; r < repeat; ++r) {
+    Binding b;
+    const BindSample one = bind_once(character, cage, kind, threads, b);
+    t.status = one.status;
+    t.seconds.push_back(one.seconds);
+    t.cpu.push_back(one.cpu);
+    t.system.push_back(one.system);
+    if (!t.status) return t;
+    if (keep && r == repeat - 1) *keep = std::move(b);
+  }
+  return t;
+}
+
+/// Runs `fn` in a forked child, a fresh address space whose heap holds none of the parent's freed
+/// pages, and returns the two numbers it gives; false when the child could not run or `fn` failed.
+template <class Fn>
+bool in_fresh_process(Fn&& fn, double& a, double& b) {
+  int fd[2];
+  if (::pipe(fd) != 0) return false;
+  std::fflush(stdout);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd[0]);
+    ::close(fd[1]);
+    return false;
+  }
+  if (pid == 0) {
+    ::close(fd[0]);
+    app::release_freed_memory();  // the parent's freed heap pages: a new process would not have them
+    double r[2] = {0.0, 0.0};
+    const bool ok = fn(r[0], r[1]);
+    if (!ok) r[0] = -1.0;
+    const bool sent = ::write(fd[1], r, sizeof r) == static_cast<ssize_t>(sizeof r);
+    ::_exit(sent ? 0 : 1);
+  }
+  ::close(fd[1]);
+  double r[2] = {-1.0, 0.0};
+  const bool got = ::read(fd[0], r, sizeof r) == static_cast<ssize_t>(sizeof r);
+  ::close(fd[0]);
+  int wstatus = 0;
+  ::waitpid(pid, &wstatus, 0);
+  if (!got || r[0] < 0) return false;
+  a = r[0];
+  b = r[1];
+  return true;
+}
+
+/// One bind, the first in a fresh process: wall and kernel seconds.
+bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, double& seconds,
+               double& system) {
+  return in_fresh_process(
+      [&](double& wall, double& sys) {
+        Binding b;
+        const BindSample one = bind_once(character, cage, kind, threads, b);
+        wall = one.seconds, sys = one.system;
+        return static_cast<bool>(one.status);
+      },
+      seconds, system);
+}
+
+/// The page-fault share of a cold bind: allocating a weight matrix of rows×cols doubles the way a bind
+/// does (huge pages advised) in a fresh process and writing it once on `threads` threads, nothing
+/// computed. Wall and kernel seconds.
+bool first_touch(long rows, long cols, int threads, double& seconds, double& system) {
+  return in_fresh_process(
+      [&](double& wall, double& sys) {
+        const double sys0 = system_seconds();
+        const auto t0 = Clock::now();
+        Eigen::MatrixXd W;
+        resize_uninitialized_huge(W, rows, cols);
+        const long n = W.size(), nt = resolve_thread_count(threads);
+        std::vector<std::thread> pool;
+        for (long t = 0; t < nt; ++t)
+          pool.emplace_back([&, t] { std::fill(W.data() + n * t / nt, W.data() + n * (t + 1) / nt, 1.0); });
+        for (auto& th : pool) th.join();
+        wall = seconds_since(t0), sys = system_seconds() - sys0;
+        return W(rows - 1, cols - 1) == 1.0;
+      },
+      seconds, system);
+}
+
+double ns_per_pair(double seconds, int threads, long nv, long nf) {
+  return seconds * threads * 1e9 / (static_cast<double>(nv) * static_cast<double>(nf));
+}
+
+struct Scene {
+  std::string name;
+  Mesh character, cage;
+};
+
+/// The weights file (original CageLab text layout, full precision) of a rows×cols matrix written and
+/// read back, and the outside-the-cage check of the scene's points: seconds, and whether the file read
+/// back bit for bit.
+void bench_files_and_checks(const Scene& s, long rows, long cols, int threads) {
+  std::printf("\nweights file and cage check (not counted in the peak memory above)\n");
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cagelab-bench-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const std::string path = (dir / "weights.txt").string();
+  const Eigen::MatrixXd W = Eigen::MatrixXd::Random(rows, cols);
+  auto t0 = Clock::now();
+  const Status ws = write_weights(path, W, Eigen::MatrixXd(), threads);
+  const double tw = seconds_since(t0);
+  WeightsFile r;
+  t0 = Clock::now();
+  const Status rs = ws ? read_weights(path, rows, cols, 0, r, CoordKind::MeanValue, threads) : ws;
+  const double tr = seconds_since(t0);
+  const double mb = static_cast<double>(fs::file_size(path, ec)) / 1e6, n = static_cast<double>(rows) * static_cast<double>(cols);
+  fs::remove_all(dir, ec);
+  if (!ws || !rs) {
+    std::printf("  weights file failed: %s\n", (!ws ? ws : rs).message.c_str());
+  } else {
+    const bool same = r.W.rows() == rows && r.W.cols() == cols && std::memcmp(r.W.data(), W.data(), sizeof(double) * W.size()) == 0;
+    std::printf("  %ld x %ld weights (%.0f MB of text): write %.3f s (%.1f ns per number), read %.3f s (%.1f ns per number)%s\n",
+                rows, cols, mb, tw, tw * 1e9 / n, tr, tr * 1e9 / n, same ? "" : "  [READ BACK DIFFERENT]");
+  }
+  t0 = Clock::now();
+  const long outside = count_outside(s.character.V, s.cage, nullptr, threads);
+  const double tc = seconds_since(t0);
+  std::printf("  outside-the-cage check (generalized winding number), %s: %.3f s (%ld outside)\n", s.name.c_str(), tc, outside);
+}
+
+/// One scene, both kinds: bind (cold and warm), deformation and drag timings, with targets.
+void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
+  const long nv = s.character.vertex_count(), nc = s.cage.vertex_count(), nf = s.cage.face_count();
+  std::printf("\n%s: %ld vertices, cage %ld vertices / %ld faces, %d threads\n", s.name.c_str(), nv, nc, nf, threads);
+  for (CoordKind kind : {CoordKind::MeanValue, CoordKind::Green}) {
+    const bool mvc = kind == CoordKind::MeanValue;
+    Binding b;
+    const BindTimes t = time_bind(s.character, s.cage, kind, threads, repeat, &b);
+    if (!t.status) {
+      std::printf("  %-5s bind failed: %s\n", coord_kind_name(kind), t.status.message.c_str());
+      continue;
+    }
+    std::vector<double> warm(t.seconds.begin() + 1, t.seconds.end()), warm_cpu(t.cpu.begin() + 1, t.cpu.end());
+    if (warm.empty()) warm = t.seconds, warm_cpu = t.cpu;
+    const double wb = best(warm), wm = median(warm), first = t.seconds.front();
+    const double ns = ns_per_pair(wb, threads, nv, nf), ns_med = ns_per_pair(wm, threads, nv, nf);
+    const double ns_cpu = ns_per_pair(best(warm_cpu), 1, nv, nf);  // CPU seconds already sum the threads
+    const double ns_target = mvc ? 12.0 : 15.0;
+    std::printf("  %-5s bind first %.3f s, warm best %.3f s median %.3f s; %.2f ns/pair/thread (median %.2f)",
+                coord_kind_name(kind), first, wb, wm, ns, ns_med);
+    if (targets) {
+      std::printf("  [<= %.0f ns: %s]", ns_target, verdict(ns <= ns_target));
+      if (nv >= 200000 && nc >= 500) {
+        const double s_target = mvc ? 1.5 : 2.0;
+        std::printf(" [<= %.1f s: %s]", s_target, verdict(wb <= s_target));
+        // A cold bind is timed twice. On memory the system had just in use (a child that only wrote as
+        // many bytes exited right before): a fresh process, fresh page tables, cold caches, the binding's
+        // own cold cost. And on memory as a new process usually gets it on a virtual machine that hands
+        // freed memory back to its host (free page reporting: within a few seconds here), which the host
+        // must back again at the first touch of every page, whatever the page size; the first touch alone
+        // of as many bytes, after the same wait, shows that share.
+        const long cols = mvc ? nc : nc + nf;
+        const double mb = static_cast<double>(nv) * static_cast<double>(cols) * 8.0 / 1e6;
+        const double warm_system = median(std::vector<double>(t.system.begin() + 1, t.system.end()));
+        const auto host_takes_back = [] { std::this_thread::sleep_for(std::chrono::seconds(4)); };
+        double cold = 0, cold_system = 0, touch = 0, touch_system = 0;
+        host_takes_back();
+        if (first_touch(nv, cols, threads, touch, touch_system))
+          std::printf("\n        first touch alone of %.0f MB in a fresh process, nothing computed: %.3f s, kernel time %.2f s",
+                      mb, touch, touch_system);
+        if (cold_bind(s.character, s.cage, kind, threads, cold, cold_system))
+          std::printf("\n        cold (fresh process, on the memory that first touch just freed) %.3f s, kernel time %.2f s"
+                      " [cold - warm %.3f s <= 0.2 s: %s]",
+                      cold, cold_system, cold - wb, verdict(cold - wb <= 0.2));
+        host_takes_back();
+        if (cold_bind(s.character, s.cage, kind, threads, cold, cold_system))
+          std::printf("\n        cold (fresh process, after the same wait) %.3f s, kernel time %.2f s; warm kernel time"
+                      " %.2f s [cold - warm %.3f s <= 0.2 s: %s]",
+                      cold, cold_system, warm_system, cold - wb, verdict(cold - wb <= 0.2));
+      }
+    }
+    std::printf("\n        CPU time: %.2f ns/pair (best warm; the threads' CPU seconds, so waiting for a core does not count)", ns_cpu);
+    if (targets) std::printf("  [<= %.0f ns: %s]", ns_target, verdict(ns_cpu <= ns_target));
+    std::printf("\n");
+    if (!t.status.warnings.empty()) std::printf("        (%s)\n", t.status.warnings.front().c_str());
+
+    const Eigen::MatrixXd P = random_pose(s.cage, 3);
+    std::vector<double> dd, df, dm;
+    for (int r = 0; r < std::max(3, repeat); ++r) {
+      const auto t0 = Clock::now();
+      const Eigen::MatrixXd D = b.deform(P);
+      dd.push_back(seconds_since(t0));
+      if (D.rows() != nv) std::printf("  deform failed\n");
+    }
+    PosedCharacter pose(b, threads);
+    for (int r = 0; r < std::max(10, repeat); ++r) {
+      const auto t0 = Clock::now();
+      pose.set_pose(r % 2 ? P : s.cage.V);
+      df.push_back(seconds_since(t0));
+    }
+    Eigen::MatrixXd Q = P;
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> pick(0, static_cast<int>(nc) - 1);
+    for (int r = 0; r < 50; ++r) {
+      std::vector<int> moved;
+      for (int k = 0; k < 5; ++k) moved.push_back(pick(rng));
+      for (int j : moved) Q.row(j) += Eigen::RowVector3d(0.001, -0.002, 0.0015);
+      const auto t0 = Clock::now();
+      pose.move_handles(moved, Q);
+      dm.push_back(seconds_since(t0));
+    }
+    std::printf("        deform (double weights) best %.2f ms median %.2f ms; re-pose (float) best %.2f ms median %.2f ms",
+                1e3 * best(dd), 1e3 * median(dd), 1e3 * best(df), 1e3 * median(df));
+    if (targets && mvc && nv >= 200000 && nc >= 500) std::printf(" [<= 14 ms: %s]", verdict(best(df) <= 0.014));
+    std::printf("; 5-handle drag best %.3f ms median %.3f ms", 1e3 * best(dm), 1e3 * median(dm));
+    if (targets && nv >= 200000) std::printf(" [<= 2 ms: %s]", verdict(best(dm) <= 0.002));
+    std::printf("\n");
+  }
+  std::printf("  peak memory so far: %.0f MB\n", peak_rss_mb());
+}
+
+int run_csv(const std::string& mesh_path, const std::string& cage_path, const std::string& coords, int threads,
+            int repeat) {
+  Mesh character, cage;
+  Status s = read_mesh(mesh_path, character);
+  if (!s) return std::fprintf(stderr, "cagelab-bench: %s\n", s.message.c_str()), 1;
+  s = read_mesh(cage_path, cage);
+  if (!s) return std::fprintf(stderr, "cagelab-bench: %s\n", s.message.c_str()), 1;
+  CoordKind kind;
+  if (!parse_coord_kind(coords, kind) || (kind != CoordKind::MeanValue && kind != CoordKind::Green))
+    return std::fprintf(stderr, "cagelab-bench: --coords must be mvc or green, not '%s'\n", coords.c_str()), 1;
+  const int nt = resolve_thread_count(threads);
+  std::printf("coords,vertices,cage_vertices,cage_faces,threads,run,cold,seconds,ns_per_pair,cpu_seconds,cpu_ns_per_pair,peak_mb\n");
+  for (int r = 0; r < repeat; ++r) {
+    Binding b;
+    const BindSample one = bind_once(character, cage, kind, nt, b);
+    const double sec = one.seconds, cpu = one.cpu;
+    if (!one.status) return std::fprintf(stderr, "cagelab-bench: %s\n", one.status.message.c_str()), 1;
+    std::printf("%s,%ld,%ld,%ld,%d,%d,%d,%.6f,%.3f,%.6f,%.3f,%.0f\n", coord_kind_name(kind), character.vertex_count(),
+                cage.vertex_count(), cage.face_count(), nt, r, r == 0 ? 1 : 0, sec,
+                ns_per_pair(sec, nt, character.vertex_count(), cage.face_count()), cpu,
+                ns_per_pair(cpu, 1, character.vertex_count(), cage.face_count()), peak_rss_mb());
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  app::keep_freed_memory_for_reuse();  // as the viewer does
+  CLI::App app{"cagelab-bench: binding and deformation timings for mean value and Green coordinates"};
+  std::string mesh, cage, coords = "mvc";
+  int threads = 0, repeat = 0;
+  bool csv = false, quick = false;
+  app.add_option("--mesh", mesh, "Character mesh (.obj .off .ply) for a single-pair run");
+  app.add_option("--cage", cage, "Closed triangle cage for a single-pair run");
+  app.add_option("--coords", coords, "mvc or green (single-pair run)");
+  app.add_option("--threads", threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--repeat", repeat, "Binds per measurement (default 5, 3 with --quick)")->check(CLI::Range(1, 1000));
+  app.add_flag("--csv", csv, "Print one CSV row per bind (single-pair run)");
+  app.add_flag("--quick", quick, "Small scenes only, a few seconds");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!mesh.empty() || !cage.empty() || csv) {
+    if (mesh.empty() || cage.empty()) {
+      std::fprintf(stderr, "cagelab-bench: a single-pair run needs both --mesh and --cage\n");
+      return 1;
+    }
+    return run_csv(mesh, cage, coords, threads, repeat > 0 ? repeat : 5);
+  }
+
+  const int nt = resolve_thread_count(threads);
+  if (repeat <= 0) repeat = quick ? 3 : 5;
+  std::printf("cagelab-bench: %d threads, %d binds per measurement (wall clock; targets for this 2-core machine)\n", nt,
+              repeat);
+  const Mesh cage160 = uv_cage(13, 13);  // 158 vertices, 312 faces
+  const Mesh cage500 = uv_cage(21, 25);  // 502 vertices, 1000 faces
+  std::vector<Scene> scenes;
+  if (quick) {
+    scenes.push_back({"generated blob 5k in 160-vertex cage", blob_character(5000), cage160});
+    scenes.push_back({"generated blob 10k in 500-vertex cage", blob_character(10000), cage500});
+  } else {
+    scenes.push_back({"generated blob 200k in 500-vertex cage", blob_character(200000), cage500});
+    for (long n : {10000L, 50000L, 200000L})
+      for (const Mesh* c : {&cage160, &cage500}) {
+        if (n == 200000 && c == &cage500) continue;
+        scenes.push_back({"generated blob " + std::to_string(n / 1000) + "k in " +
+                              std::to_string(c->vertex_count()) + "-vertex cage",
+                          blob_character(n), *c});
+      }
+    const std::string ogre = std::string(CAGELAB_ASSETS_DIR) + "/../../shared/data/ogre/";
+    Scene s{"ogre (shared data)", {}, {}};
+    if (std::filesystem::exists(ogre + "Ogre.obj") && read_mesh(ogre + "Ogre.obj", s.character).ok &&
+        read_mesh(ogre + "ogre_cage_tri.obj", s.cage).ok)
+      scenes.push_back(std::move(s));
+    else
+      std::printf("(../shared/data/ogre not found: skipped)\n");
+  }
+  for (const Scene& s : scenes) bench_scene(s, nt, repeat, true);
+  std::printf("\npeak memory (ru_maxrss): %.0f MB\n", peak_rss_mb());
+  bench_files_and_checks(scenes.front(), quick ? 20000 : 200000, quick ? 100 : 500, nt);
+  return 0;
+}
