@@ -12,6 +12,7 @@
 
 #include "../mesh.h"
 #include "../status.h"
+#include "polygon_faces.h"
 #include "text_parse.h"
 
 namespace cagelab {
@@ -101,10 +102,9 @@ inline Status parse_off_text(const std::string& text, const std::string& name, M
       V(i, c) = x;
     }
   }
-  std::vector<int> tri;
-  tri.reserve(static_cast<size_t>(3 * nf));
+  PolygonFaces faces;
+  faces.triangles.reserve(static_cast<size_t>(3 * nf));
   std::vector<int> corners;
-  bool split = false;
   for (long long f = 0; f < nf; ++f) {
     if (!next_content_line(cur, line))
       return Status::error_at(name, cur.line(),
@@ -130,22 +130,9 @@ inline Status parse_off_text(const std::string& text, const std::string& name, M
                                     " vertices)");
       corners.push_back(static_cast<int>(idx));
     }
-    if (n > 3) split = true;
-    for (size_t k = 1; k + 1 < corners.size(); ++k) {
-      tri.push_back(corners[0]);
-      tri.push_back(corners[k]);
-      tri.push_back(corners[k + 1]);
-    }
+    faces.add(corners);
   }
-  Mesh m;
-  m.V = std::move(V);
-  m.F.resize(static_cast<long>(tri.size() / 3), 3);
-  for (long i = 0; i < m.F.rows(); ++i)
-    for (int c = 0; c < 3; ++c) m.F(i, c) = tri[static_cast<size_t>(3 * i + c)];
-  m.triangulated = split;
-  m.polygon_count = static_cast<long>(nf);
-  out = std::move(m);
-  return Status::success();
+  return finish_mesh(name, std::move(V), faces, out);
 }
 
 }  // namespace io_detail

@@ -17,6 +17,7 @@
 
 #include "../mesh.h"
 #include "../status.h"
+#include "polygon_faces.h"
 #include "text_parse.h"
 
 namespace cagelab {
@@ -272,10 +273,8 @@ inline Status parse_ply_data(const std::string& data, const std::string& name, M
   if (nv > std::numeric_limits<int>::max()) return Status::error(name + ": too many vertices (" + std::to_string(nv) + ")");
 
   Eigen::MatrixXd V(nv, 3);
-  std::vector<int> tri;  // grows with the data actually read, never from the declared count alone
+  PolygonFaces faces;  // grows with the data actually read, never from the declared count alone
   std::vector<long long> corners;
-  long polygons = 0;
-  bool split = false;
 
   auto add_face = [&](auto&& where) -> Status {
     if (corners.size() < 3)
@@ -283,13 +282,7 @@ inline Status parse_ply_data(const std::string& data, const std::string& name, M
     for (long long c : corners)
       if (c < 0 || c >= nv)
         return where("face index " + std::to_string(c) + " out of range (" + std::to_string(nv) + " vertices)");
-    ++polygons;
-    if (corners.size() > 3) split = true;
-    for (size_t k = 1; k + 1 < corners.size(); ++k) {
-      tri.push_back(static_cast<int>(corners[0]));
-      tri.push_back(static_cast<int>(corners[k]));
-      tri.push_back(static_cast<int>(corners[k + 1]));
-    }
+    faces.add(corners);
     return Status::success();
   };
 
@@ -385,15 +378,7 @@ inline Status parse_ply_data(const std::string& data, const std::string& name, M
     }
   }
 
-  Mesh m;
-  m.V = std::move(V);
-  m.F.resize(static_cast<long>(tri.size() / 3), 3);
-  for (long i = 0; i < m.F.rows(); ++i)
-    for (int c = 0; c < 3; ++c) m.F(i, c) = tri[static_cast<size_t>(3 * i + c)];
-  m.triangulated = split;
-  m.polygon_count = polygons;
-  out = std::move(m);
-  return Status::success();
+  return finish_mesh(name, std::move(V), faces, out);
 }
 
 }  // namespace io_detail

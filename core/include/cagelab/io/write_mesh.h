@@ -49,12 +49,13 @@ inline bool flush_chunk(std::ostream& os, std::string& buf, bool force = false) 
   return bool(os);
 }
 
-inline bool write_obj_stream(std::ostream& os, const Mesh& m) {
-  std::string b;
-  b.reserve(1 << 21);
-  b += "# CageLab\n";
+/// The text OBJ, OFF and ascii PLY share, after their headers: one line per vertex,
+/// `<vertex_prefix>x y z`, then one per face, `<face_prefix>a b c` with the indices plus `index_base`.
+/// `b` holds what is not written yet (the header); it is flushed in chunks and at the end.
+inline bool write_text_body(std::ostream& os, std::string& b, const Mesh& m, const char* vertex_prefix,
+                            const char* face_prefix, long long index_base) {
   for (long i = 0; i < m.V.rows(); ++i) {
-    b += "v ";
+    b += vertex_prefix;
     append_double(b, m.V(i, 0));
     b += ' ';
     append_double(b, m.V(i, 1));
@@ -64,16 +65,23 @@ inline bool write_obj_stream(std::ostream& os, const Mesh& m) {
     if (!flush_chunk(os, b)) return false;
   }
   for (long i = 0; i < m.F.rows(); ++i) {
-    b += "f ";
-    append_int(b, m.F(i, 0) + 1LL);
+    b += face_prefix;
+    append_int(b, m.F(i, 0) + index_base);
     b += ' ';
-    append_int(b, m.F(i, 1) + 1LL);
+    append_int(b, m.F(i, 1) + index_base);
     b += ' ';
-    append_int(b, m.F(i, 2) + 1LL);
+    append_int(b, m.F(i, 2) + index_base);
     b += '\n';
     if (!flush_chunk(os, b)) return false;
   }
   return flush_chunk(os, b, true);
+}
+
+inline bool write_obj_stream(std::ostream& os, const Mesh& m) {
+  std::string b;
+  b.reserve(1 << 21);
+  b += "# CageLab\n";
+  return write_text_body(os, b, m, "v ", "f ", 1);
 }
 
 inline bool write_off_stream(std::ostream& os, const Mesh& m) {
@@ -84,26 +92,7 @@ inline bool write_off_stream(std::ostream& os, const Mesh& m) {
   b += ' ';
   append_int(b, m.F.rows());
   b += " 0\n";
-  for (long i = 0; i < m.V.rows(); ++i) {
-    append_double(b, m.V(i, 0));
-    b += ' ';
-    append_double(b, m.V(i, 1));
-    b += ' ';
-    append_double(b, m.V(i, 2));
-    b += '\n';
-    if (!flush_chunk(os, b)) return false;
-  }
-  for (long i = 0; i < m.F.rows(); ++i) {
-    b += "3 ";
-    append_int(b, m.F(i, 0));
-    b += ' ';
-    append_int(b, m.F(i, 1));
-    b += ' ';
-    append_int(b, m.F(i, 2));
-    b += '\n';
-    if (!flush_chunk(os, b)) return false;
-  }
-  return flush_chunk(os, b, true);
+  return write_text_body(os, b, m, "", "3 ", 0);
 }
 
 template <class T>
@@ -125,32 +114,14 @@ inline bool write_ply_stream(std::ostream& os, const Mesh& m, bool binary) {
   b += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
   append_int(b, m.F.rows());
   b += "\nproperty list uchar int vertex_indices\nend_header\n";
+  if (!binary) return write_text_body(os, b, m, "", "3 ", 0);
   for (long i = 0; i < m.V.rows(); ++i) {
-    if (binary) {
-      for (int c = 0; c < 3; ++c) append_le<double>(b, m.V(i, c));
-    } else {
-      append_double(b, m.V(i, 0));
-      b += ' ';
-      append_double(b, m.V(i, 1));
-      b += ' ';
-      append_double(b, m.V(i, 2));
-      b += '\n';
-    }
+    for (int c = 0; c < 3; ++c) append_le<double>(b, m.V(i, c));
     if (!flush_chunk(os, b)) return false;
   }
   for (long i = 0; i < m.F.rows(); ++i) {
-    if (binary) {
-      b += char(3);
-      for (int c = 0; c < 3; ++c) append_le<int32_t>(b, m.F(i, c));
-    } else {
-      b += "3 ";
-      append_int(b, m.F(i, 0));
-      b += ' ';
-      append_int(b, m.F(i, 1));
-      b += ' ';
-      append_int(b, m.F(i, 2));
-      b += '\n';
-    }
+    b += char(3);
+    for (int c = 0; c < 3; ++c) append_le<int32_t>(b, m.F(i, c));
     if (!flush_chunk(os, b)) return false;
   }
   return flush_chunk(os, b, true);

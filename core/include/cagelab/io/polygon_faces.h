@@ -1,0 +1,61 @@
+#pragma once
+/// What the mesh readers (OBJ, OFF, PLY) share once a file is parsed: the faces collected polygon after
+/// polygon, fan-split into triangles from each polygon's first corner, and the one function that turns
+/// them and the vertices into the Mesh (checks, then `out`, untouched on failure).
+#include <Eigen/Core>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "../mesh.h"
+#include "../status.h"
+
+namespace cagelab::io_detail {
+
+/// The faces of a file in file order, as triangles.
+struct PolygonFaces {
+  std::vector<int> triangles;  ///< 3 vertex indices per triangle, zero-based
+  long polygons = 0;           ///< polygons added
+  bool split = false;          ///< a polygon had more than three corners
+
+  /// Adds one polygon of three corners or more (zero-based indices; the reader checks them, with their
+  /// line, as it parses).
+  template <class Corners>
+  void add(const Corners& corners) {
+    ++polygons;
+    if (corners.size() > 3) split = true;
+    for (size_t k = 1; k + 1 < corners.size(); ++k) {
+      triangles.push_back(static_cast<int>(corners[0]));
+      triangles.push_back(static_cast<int>(corners[k]));
+      triangles.push_back(static_cast<int>(corners[k + 1]));
+    }
+  }
+};
+
+/// The readers' common tail: the mesh of V (#V×3) and `faces`, moved into `out`. Fails, naming the
+/// file and leaving `out` unchanged, when there are no vertices or no faces, when a coordinate is not
+/// finite, or when an index is out of range; `locate_bad_index`, when given, makes the last message
+/// instead (a reader that accepts forward references finds the line of the offending index there).
+inline Status finish_mesh(const std::string& name, Eigen::MatrixXd V, const PolygonFaces& faces, Mesh& out,
+                          const std::function<Status()>& locate_bad_index = {}) {
+  const long nv = static_cast<long>(V.rows());
+  if (nv == 0) return Status::error(name + ": no vertices");
+  if (faces.triangles.empty()) return Status::error(name + ": no faces");
+  if (!V.allFinite()) return Status::error(name + ": vertex coordinate is not finite");
+  for (int i : faces.triangles)
+    if (i < 0 || i >= nv)
+      return locate_bad_index ? locate_bad_index() : Status::error(name + ": face index out of range");
+  Mesh m;
+  m.V = std::move(V);
+  const long nf = static_cast<long>(faces.triangles.size() / 3);
+  m.F.resize(nf, 3);
+  for (long f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) m.F(f, c) = faces.triangles[static_cast<size_t>(3 * f + c)];
+  m.triangulated = faces.split;
+  m.polygon_count = faces.polygons;
+  out = std::move(m);
+  return Status::success();
+}
+
+}  // namespace cagelab::io_detail
