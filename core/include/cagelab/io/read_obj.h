@@ -1,23 +1,23 @@
 #pragma once
-/// Wavefront OBJ reader (tinyobjloader for the structure, plus a strict scan of every `v` and `f`
-/// line so that every error names its line and every coordinate is read exactly).
+/// Wavefront OBJ reader: the project's own single-pass parser of the `v` and `f` lines (every other line
+/// is skipped), so that every error names its line and every coordinate is read exactly.
 ///
 /// Accepts `f a b c`, `f a/b/c`, `f a//c`, `f a/b`, negative (relative) indices and polygons of any
 /// size (fan-split from the first corner; `Mesh::triangulated` is then true). Vertex order is the
 /// file's. Rejects, with `file:line:`, index 0, indices out of range, faces with fewer than three
 /// corners, NaN/inf or malformed coordinates, and files without vertices or faces.
 ///
-/// Why the own scan: Debian's tinyobjloader (rc10) only warns about out-of-range indices, never
-/// reports line numbers, and parses numbers with its own routine; the coordinates here are parsed
-/// with std::from_chars so that a file written at full precision reads back bit for bit.
-#include <tiny_obj_loader.h>
-
-#include <sstream>
+/// Why not tinyobjloader: Debian's build (rc10) only warns about out-of-range indices, never reports
+/// line numbers, and parses numbers with its own routine; the coordinates here are parsed with
+/// std::from_chars so that a file written at full precision reads back bit for bit.
+#include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "../mesh.h"
 #include "../status.h"
+#include "polygon_faces.h"
 #include "text_parse.h"
 
 namespace cagelab {
@@ -42,11 +42,8 @@ inline bool parse_obj_corner(std::string_view tok, long long& v_index) {
 
 /// Parses an OBJ text held in memory. `name` is used in messages.
 inline Status parse_obj_text(const std::string& text, const std::string& name, Mesh& out) {
-  // Pass 1: strict scan of `v` and `f` lines, with line numbers.
   std::vector<double> coords;
-  std::vector<int> tri;  // triangles from our own scan, to cross-check tinyobjloader
-  long polygons = 0;
-  bool split = false;
+  PolygonFaces faces;
   {
     LineCursor cur(text);
     std::string_view line;
@@ -107,95 +104,35 @@ inline Status parse_obj_text(const std::string& text, const std::string& name, M
           if (corners[i] >= std::numeric_limits<int>::max())
             return Status::error_at(name, cur.line(), "face index " + std::to_string(corners[i] + 1) + " out of range");
         }
-        ++polygons;
-        if (corners.size() > 3) split = true;
-        for (size_t i = 1; i + 1 < corners.size(); ++i) {
-          tri.push_back(static_cast<int>(corners[0]));
-          tri.push_back(static_cast<int>(corners[i]));
-          tri.push_back(static_cast<int>(corners[i + 1]));
-        }
+        faces.add(corners);
       }
     }
   }
   const long long nv = static_cast<long long>(coords.size() / 3);
-  if (nv == 0) return Status::error(name + ": no vertices");
-  if (tri.empty()) return Status::error(name + ": no faces");
-  // Final range check of positive indices, locating the offending line with a second light scan.
-  {
-    bool bad = false;
-    for (int i : tri)
-      if (i >= nv) bad = true;
-    if (bad) {
-      LineCursor cur(text);
-      std::string_view line;
-      while (cur.next(line)) {
-        Tokens tk(line);
-        std::string_view key, tok;
-        if (!tk.next(key) || key != "f") continue;
-        while (tk.next(tok)) {
-          long long idx = 0;
-          parse_obj_corner(tok, idx);
-          if (idx > nv)
-            return Status::error_at(name, cur.line(),
-                                    "face index " + std::to_string(idx) + " out of range (" + std::to_string(nv) +
-                                        " vertices)");
-        }
+  // A positive index is checked against the final vertex count (forward references are tolerated);
+  // the offending line is found by a second, light scan.
+  const auto locate_bad_index = [&]() {
+    LineCursor cur(text);
+    std::string_view line;
+    while (cur.next(line)) {
+      Tokens tk(line);
+      std::string_view key, tok;
+      if (!tk.next(key) || key != "f") continue;
+      while (tk.next(tok)) {
+        long long idx = 0;
+        parse_obj_corner(tok, idx);
+        if (idx > nv)
+          return Status::error_at(name, cur.line(),
+                                  "face index " + std::to_string(idx) + " out of range (" + std::to_string(nv) +
+                                      " vertices)");
       }
-      return Status::error(name + ": face index out of range");
     }
-  }
-
-  // Pass 2: tinyobjloader for the face structure.
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> materials;
-  std::string warn, err;
-  std::istringstream in(text);
-  const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, /*readMatFn=*/nullptr,
-                                   /*triangulate=*/false);
-  if (!ok) {
-    std::string msg = err.empty() ? std::string("cannot parse") : err;
-    while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
-    return Status::error(name + ": " + msg);
-  }
-  if (static_cast<long long>(attrib.vertices.size() / 3) != nv)
-    return Status::error(name + ": vertex count mismatch between parsers (" + std::to_string(nv) + " vs " +
-                         std::to_string(attrib.vertices.size() / 3) + ")");
-  std::vector<int> tri2;
-  tri2.reserve(tri.size());
-  long polygons2 = 0;
-  for (const auto& sh : shapes) {
-    size_t k = 0;
-    for (size_t f = 0; f < sh.mesh.num_face_vertices.size(); ++f) {
-      const size_t n = sh.mesh.num_face_vertices[f];
-      if (k + n > sh.mesh.indices.size()) return Status::error(name + ": inconsistent face data");
-      ++polygons2;
-      for (size_t i = 1; i + 1 < n; ++i) {
-        tri2.push_back(sh.mesh.indices[k].vertex_index);
-        tri2.push_back(sh.mesh.indices[k + i].vertex_index);
-        tri2.push_back(sh.mesh.indices[k + i + 1].vertex_index);
-      }
-      k += n;
-    }
-  }
-  // tinyobjloader may group faces by object/group; our scan keeps file order. Both must agree on
-  // the set of faces; we keep file order (tinyobjloader keeps it too for ordinary files).
-  if (polygons2 != polygons || tri2.size() != tri.size())
-    return Status::error(name + ": face count mismatch between parsers (" + std::to_string(polygons) + " vs " +
-                         std::to_string(polygons2) + ")");
-
-  Mesh m;
-  m.V.resize(nv, 3);
+    return Status::error(name + ": face index out of range");
+  };
+  Eigen::MatrixXd V(nv, 3);
   for (long long i = 0; i < nv; ++i)
-    for (int c = 0; c < 3; ++c) m.V(i, c) = coords[static_cast<size_t>(3 * i + c)];
-  const long nf = static_cast<long>(tri.size() / 3);
-  m.F.resize(nf, 3);
-  for (long i = 0; i < nf; ++i)
-    for (int c = 0; c < 3; ++c) m.F(i, c) = tri[static_cast<size_t>(3 * i + c)];
-  m.triangulated = split;
-  m.polygon_count = polygons;
-  out = std::move(m);
-  return Status::success();
+    for (int c = 0; c < 3; ++c) V(i, c) = coords[static_cast<size_t>(3 * i + c)];
+  return finish_mesh(name, std::move(V), faces, out, locate_bad_index);
 }
 
 }  // namespace io_detail
