@@ -21,8 +21,10 @@ macro(cagelab_test_executable name sources prefix)
   foreach(src ${sources})
     get_filename_component(test ${src} NAME_WE)
     add_test(NAME ${prefix}_${test} COMMAND ${name} "[#${test}]" --filenames-as-tags --warn NoAssertions)
-    # A file whose tag matches nothing would otherwise pass with no test run.
-    set_tests_properties(${prefix}_${test} PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched")
+    # A file whose tag matches nothing would otherwise pass with no test run. A test case that cannot run
+    # here (CAGELAB_SKIP in test_skip.h) makes the run exit 77 when nothing failed: the file shows as skipped.
+    set_tests_properties(${prefix}_${test} PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched"
+                                                      SKIP_RETURN_CODE 77)
   endforeach()
 endmacro()
 

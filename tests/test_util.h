@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "test_skip.h"
+
 namespace cagelab_test {
 
 /// ../shared/data beside the repository (research datasets, never copied into the repository).
@@ -91,11 +93,8 @@ class PrivateTmpfs {
 }  // namespace cagelab_test
 
 /// Skips the rest of a test case, with a message, when ../shared/data is absent.
-#define CAGELAB_REQUIRE_SHARED_DATA()                                                          \
-  do {                                                                                         \
-    if (!cagelab_test::have_shared_data()) {                                                   \
-      WARN("skipped: " << CAGELAB_SHARED_DATA << " is absent (research datasets not present)"); \
-      SUCCEED();                                                                               \
-      return;                                                                                  \
-    }                                                                                          \
+#define CAGELAB_REQUIRE_SHARED_DATA()                                                                 \
+  do {                                                                                                \
+    if (!cagelab_test::have_shared_data())                                                            \
+      CAGELAB_SKIP(CAGELAB_SHARED_DATA << " is absent (research datasets not present)");              \
   } while (0)

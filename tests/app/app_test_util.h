@@ -3,6 +3,7 @@
 // mean value coordinates), and a way to skip GL tests when there is no display.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -55,6 +56,15 @@ inline void open_default_scene(cagelab::app::AppState& s) {
   cagelab::app::frame_all(s);
 }
 
+/// True when the environment names a display server (X11 or Wayland) for windows and GL contexts.
+inline bool have_display() {
+  for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY"}) {
+    const char* value = std::getenv(name);
+    if (value && *value) return true;
+  }
+  return false;
+}
+
 /// A fresh empty folder under the system's temporary folder.
 inline std::string temp_folder(const std::string& name) {
   namespace fs = std::filesystem;
@@ -66,12 +76,16 @@ inline std::string temp_folder(const std::string& name) {
 
 }  // namespace cagelab_test
 
-/// Skips the rest of a GL test case, with the reason, when no OpenGL context can be created.
-#define CAGELAB_REQUIRE_GL(context)                                              \
-  std::string gl_error_;                                                         \
-  auto context = cagelab::render::OffscreenContext::create(gl_error_);           \
-  if (!context) {                                                                \
-    WARN("skipped: no OpenGL 3.3 context (" << gl_error_ << "); run under xvfb-run"); \
-    SUCCEED();                                                                   \
-    return;                                                                      \
-  }
+/// When no window could be opened (`error` says why): skips the rest of the test case if there is no
+/// display at all, and fails it if there is one (then the window itself is what broke).
+#define CAGELAB_NO_WINDOW(error)                                                                    \
+  do {                                                                                              \
+    if (!cagelab_test::have_display()) CAGELAB_SKIP("no display (" << error << "); run under xvfb-run"); \
+    FAIL("a display is set but no window opens: " << error);                                        \
+  } while (0)
+
+/// An OpenGL 3.3 context as `context` for a GL test case (see CAGELAB_NO_WINDOW when there is none).
+#define CAGELAB_REQUIRE_GL(context)                                    \
+  std::string gl_error_;                                               \
+  auto context = cagelab::render::OffscreenContext::create(gl_error_); \
+  if (!context) CAGELAB_NO_WINDOW(gl_error_)

@@ -468,11 +468,7 @@ TEST_CASE("session: the viewer opens a session with its camera and keeps the doc
   o.vsync = false;
   std::string error;
   std::unique_ptr<Viewer> v = Viewer::create(o, error);
-  if (!v) {
-    WARN("skipped: " << error);
-    SUCCEED();
-    return;
-  }
+  if (!v) CAGELAB_NO_WINDOW(error);
   AppState& s = v->state();
   for (int i = 0; i < 200 && (s.ui.worker.busy() || i < 3); ++i) REQUIRE(v->frame());
   CHECK(s.ui.messages.empty());

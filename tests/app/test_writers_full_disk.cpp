@@ -32,11 +32,7 @@ void fill(const fs::path& folder) {
 TEST_CASE("every writer on a full tmpfs keeps the old file and leaves no temporary", "[app][io]") {
   const std::string dir = cagelab_test::temp_folder("full_disk");
   cagelab_test::PrivateTmpfs tmpfs(dir, "256k");
-  if (!tmpfs.ok()) {
-    WARN("skipped: cannot mount a tmpfs here (needs CAP_SYS_ADMIN)");
-    SUCCEED();
-    return;
-  }
+  if (!tmpfs.ok()) CAGELAB_SKIP("cannot mount a tmpfs here (needs CAP_SYS_ADMIN)");
 
   AppState s;
   cagelab_test::open_default_scene(s);

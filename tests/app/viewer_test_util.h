@@ -1,6 +1,6 @@
 #pragma once
 // Shared by the tests that open the whole viewer: a hidden window on the default scene, skipped with
-// the reason when no window can be opened.
+// the reason when there is no display.
 #include <memory>
 #include <string>
 
@@ -25,12 +25,8 @@ inline std::unique_ptr<cagelab::app::Viewer> open_test_viewer(std::string& error
 
 }  // namespace cagelab_test
 
-/// Opens the test viewer as `v`, or skips the rest of the test case with the reason.
+/// Opens the test viewer as `v` (see CAGELAB_NO_WINDOW when it cannot).
 #define CAGELAB_OPEN_VIEWER(v, ...)                                      \
   std::string viewer_error_;                                             \
   auto v = cagelab_test::open_test_viewer(viewer_error_, ##__VA_ARGS__); \
-  if (!v) {                                                              \
-    WARN("skipped: " << viewer_error_);                                  \
-    SUCCEED();                                                           \
-    return;                                                              \
-  }
+  if (!v) CAGELAB_NO_WINDOW(viewer_error_)

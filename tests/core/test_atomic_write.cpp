@@ -161,11 +161,7 @@ TEST_CASE("atomic write: through a symbolic link the link survives", "[io]") {
 TEST_CASE("atomic write: on a tiny tmpfs, full and then read-only", "[io]") {
   TempDir dir;
   cagelab_test::PrivateTmpfs tmpfs(dir.path.string(), "64k");
-  if (!tmpfs.ok()) {
-    WARN("skipped: cannot mount a tmpfs here (needs CAP_SYS_ADMIN)");
-    SUCCEED();
-    return;
-  }
+  if (!tmpfs.ok()) CAGELAB_SKIP("cannot mount a tmpfs here (needs CAP_SYS_ADMIN)");
   const std::string p = dir.file("doc.txt");
   REQUIRE(write_file_atomically(p, kOld).ok);
   Status s = write_file_atomically(p, [](std::ostream& os) {
