@@ -9,7 +9,7 @@ data="$2/compare"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-"$exe" compare --help > /dev/null 2>&1 || { echo "compare: command not available in this build"; exit 77; }
+"$exe" compare --help > /dev/null 2>&1 || { echo "FAILED: cagelab compare --help"; exit 1; }
 
 fails=0
 check() {  # check DESCRIPTION COMMAND...
@@ -78,6 +78,8 @@ assert rows[0]["pose_max_diff"] == 0 and rows[1]["pose_max_diff"] > 0
 assert rows[0]["rest_error"] < 1e-9 and rows[1]["min_weight"] >= 0
 assert len(rows[0]["locality_falloff_profile"]) == 10
 ' "$tmp/out.json"
+else
+  echo "note: python3 is not on PATH; the JSON was not parsed"
 fi
 "$exe" compare "${scene[@]}" --coords mvc --csv --json > /dev/null 2>&1
 check "--csv and --json exclude each other" test $? -ne 0

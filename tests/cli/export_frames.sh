@@ -13,10 +13,7 @@ fail() {
   exit 1
 }
 
-if [ ! -f "$assets/character.obj" ] || [ ! -f "$assets/cage.obj" ]; then
-  echo "skipped: the bundled assets are missing from $assets" >&2
-  exit 77
-fi
+[ -f "$assets/character.obj" ] && [ -f "$assets/cage.obj" ] || fail "the bundled assets are missing from $assets"
 
 # Largest absolute difference between the vertex coordinates of two OBJ files ("inf" when the vertex
 # counts differ).
@@ -129,10 +126,11 @@ if "$exe" export-frames --mesh "$data/tetra.obj" --cage "$data/tetra.obj" --anim
 
 # ---- the research arm (3 keyframes over 3 s): 31 frames at 10 fps ----
 arm="$shared/arm"
-if [ ! -f "$arm/arm_cageAnim.txt" ]; then
-  echo "note: $arm is absent; the arm animation was not exported" >&2
-  exit 0
+if [ ! -d "$shared" ]; then
+  echo "skipped: $shared is absent; the bundled scene passed, the arm animation was not exported"
+  exit 77
 fi
+[ -f "$arm/arm_cageAnim.txt" ] || fail "$arm/arm_cageAnim.txt is missing from the shared data"
 "$exe" export-frames --mesh "$arm/arm.obj" --cage "$arm/arm_cage.obj" --anim "$arm/arm_cageAnim.txt" --fps 10 \
   --what both -o "$tmp/arm" > /dev/null 2> "$tmp/err" || {
   cat "$tmp/err" >&2

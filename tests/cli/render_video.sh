@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # cagelab render: 1 s of the bundled wave animation at 10 fps gives 11 PNG frames (0 to 1 s
 # inclusive) with the character in the middle of the picture, and an MP4 that decodes to 11 frames.
-# Bad input exits non-zero with one line. Exit 77 when no display can be opened.
+# Bad input exits non-zero with one line. Exit 77 when there is no display, or no ffmpeg for the MP4.
 # Args: $1 cagelab executable, $2 tests/data, $3 ../shared/data, $4 assets.
 set -u
 exe=$1 data=$2 assets=$4
@@ -13,10 +13,7 @@ fail() {
   exit 1
 }
 
-if [ ! -f "$assets/character.obj" ] || [ ! -f "$assets/cage.obj" ]; then
-  echo "skipped: the bundled assets are missing from $assets" >&2
-  exit 77
-fi
+[ -f "$assets/character.obj" ] && [ -f "$assets/cage.obj" ] || fail "the bundled assets are missing from $assets"
 
 # The first second of the wave (keyframes at 0, 0.5, 1, 1.5 s): keep the keyframes up to 1 s.
 anim="$tmp/wave_1s.txt"
@@ -29,8 +26,8 @@ awk '
 scene=(--mesh "$assets/character.obj" --cage "$assets/cage.obj" --anim "$anim")
 "$exe" render "${scene[@]}" --fps 10 --size 160x120 -o "$tmp/frames" > "$tmp/log" 2> "$tmp/err"
 rc=$?
-if [ $rc -eq 3 ]; then
-  echo "skipped: no display ($(head -1 "$tmp/err")); run under xvfb-run" >&2
+if [ $rc -eq 3 ] && [ -z "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+  echo "skipped: no display ($(head -1 "$tmp/err")); run under xvfb-run"
   exit 77
 fi
 [ $rc -eq 0 ] || {
@@ -43,10 +40,8 @@ grep -q "rendered 11 frames" "$tmp/log" || fail "summary line: $(cat "$tmp/log")
 grep -q "rendering frame 11/11" "$tmp/err" || fail "no progress on stderr: $(cat "$tmp/err")"
 
 # The middle of a frame differs from its corner (the background): the character is drawn there.
-if command -v python3 > /dev/null; then
-  python3 "$(dirname "$0")/png_info.py" "$tmp/frames/frame_00005.png" --centre-differs ||
-    fail "frame 5 has only background pixels in the middle"
-fi
+python3 "$(dirname "$0")/png_info.py" "$tmp/frames/frame_00005.png" --centre-differs ||
+  fail "frame 5 has only background pixels in the middle"
 
 # Errors: one line on stderr, non-zero exit.
 expect_error() {
@@ -63,10 +58,9 @@ expect_error "animation for another cage" "anim_other_cage.txt" render --mesh "$
 
 # ---- MP4 through ffmpeg ----
 if ! command -v ffmpeg > /dev/null; then
-  echo "note: ffmpeg is not on PATH; the MP4 was not rendered" >&2
   expect_error "video without ffmpeg" "ffmpeg" render "${scene[@]}" --size 160x120 --video "$tmp/out.mp4"
-  echo "render: ok (PNG only)"
-  exit 0
+  echo "skipped: ffmpeg is not on PATH; the PNG frames passed, the MP4 was not rendered"
+  exit 77
 fi
 "$exe" render "${scene[@]}" --fps 10 --size 160x120 --video "$tmp/out.mp4" > /dev/null 2> "$tmp/err" || {
   cat "$tmp/err" >&2

@@ -10,7 +10,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$exe" snapshot --mesh "$assets/character.obj" --cage "$assets/cage.obj" --size 320x240 -o "$tmp/a.png" >"$tmp/out" 2>&1
 rc=$?
-if [ $rc -eq 3 ]; then echo "skipped: no display ($(cat "$tmp/out"))"; exit 77; fi
+if [ $rc -eq 3 ] && [ -z "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then echo "skipped: no display ($(cat "$tmp/out"))"; exit 77; fi
 cat "$tmp/out"
 [ $rc -eq 0 ] || { echo "snapshot exited with $rc"; exit 1; }
 [ "$(python3 "$here/png_info.py" "$tmp/a.png")" = "320 240" ] || { echo "wrong size"; exit 1; }

@@ -9,7 +9,7 @@ trap 'rm -rf "$tmp"' EXIT
 export XDG_CONFIG_HOME=$tmp/config XDG_STATE_HOME=$tmp/state
 "$exe" --quit-after-frames 4 --screenshot "$tmp/window.png" --window-size 1280x800 >"$tmp/out" 2>&1
 rc=$?
-if [ $rc -eq 3 ]; then echo "skipped: no display ($(cat "$tmp/out"))"; exit 77; fi
+if [ $rc -eq 3 ] && [ -z "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then echo "skipped: no display ($(cat "$tmp/out"))"; exit 77; fi
 cat "$tmp/out"
 [ $rc -eq 0 ] || { echo "cagelab exited with $rc"; exit 1; }
 size=$(python3 "$here/png_info.py" "$tmp/window.png") || exit 1

@@ -31,7 +31,7 @@ run() {  # run <session> <png>
 }
 run "$tmp/work.cagelab" "$tmp/work.png"
 rc=$?
-if [ $rc -eq 3 ]; then echo "skipped: no display ($(cat "$tmp/out"))"; exit 77; fi
+if [ $rc -eq 3 ] && [ -z "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then echo "skipped: no display ($(cat "$tmp/out"))"; exit 77; fi
 cat "$tmp/out"
 [ $rc -eq 0 ] || { echo "cagelab view work.cagelab exited with $rc"; exit 1; }
 run "$tmp/empty.cagelab" "$tmp/empty.png" || { cat "$tmp/out"; echo "cagelab view empty.cagelab failed"; exit 1; }
