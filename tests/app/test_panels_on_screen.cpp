@@ -1,9 +1,13 @@
 // The FBX importer and the Animator drawn in a hidden viewer window: a scene whose names do not decide
 // lists its meshes; keyframes, playback and an undone keyframe edit go through the panels' frames. The
-// window images are written to $CAGELAB_SCREENSHOTS (when set) to be looked at.
+// window images read back from the framebuffer show the side panels beside a canvas that has the
+// character drawn on its background; they are written to $CAGELAB_SCREENSHOTS (when set) to be looked at.
+#include <array>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -35,6 +39,94 @@ render::Image frames_and_screenshot(Viewer& v, const std::string& name, int fram
     REQUIRE(render::write_png(std::string(dir) + "/" + name + ".png", img).ok);
   }
   return img;
+}
+
+/// A rectangle of the window image, in framebuffer pixels from the top-left.
+struct Rect {
+  int x0, y0, x1, y1;
+  long area() const { return long(x1 - x0) * (y1 - y0); }
+};
+
+/// The share of a rectangle's pixels within 3 (per channel) of `rgb` (0..1).
+double share_of_colour(const render::Image& img, const Rect& r, const std::array<float, 3>& rgb) {
+  long n = 0;
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      const std::uint8_t* p = img.pixel(x, y);
+      bool near = true;
+      for (int c = 0; c < 3; ++c) near = near && std::abs(p[c] - std::lround(rgb[c] * 255.0f)) <= 3;
+      n += near;
+    }
+  return double(n) / double(std::max(1L, r.area()));
+}
+
+/// The most common colour of a rectangle and its share of the pixels.
+std::pair<std::array<int, 3>, double> dominant_colour(const render::Image& img, const Rect& r) {
+  std::map<std::array<int, 3>, long> count;
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      const std::uint8_t* p = img.pixel(x, y);
+      ++count[{p[0], p[1], p[2]}];
+    }
+  auto best = count.begin();
+  for (auto it = count.begin(); it != count.end(); ++it)
+    if (it->second > best->second) best = it;
+  return {best->first, double(best->second) / double(std::max(1L, r.area()))};
+}
+
+/// Whether a pixel is `base` as the character's shader lights it, base·k + s in every channel with one
+/// diffuse factor k (0.28 ambient to 1) and one grey specular s (0 to 0.12): fitted by least squares.
+bool lit_character_pixel(const std::uint8_t* p, const std::array<float, 3>& base) {
+  double mb = 0, mp = 0;
+  for (int c = 0; c < 3; ++c) mb += base[c] / 3.0, mp += p[c] / 255.0 / 3.0;
+  double sbb = 0, sbp = 0;
+  for (int c = 0; c < 3; ++c) sbb += (base[c] - mb) * (base[c] - mb), sbp += (base[c] - mb) * (p[c] / 255.0 - mp);
+  const double k = sbp / sbb, s = mp - k * mb;
+  double worst = 0;
+  for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(base[c] * k + s - p[c] / 255.0));
+  return k > 0.2 && k < 1.1 && s > -0.03 && s < 0.16 && worst < 3.0 / 255.0;
+}
+
+/// The window image has the side panels and the canvas where the last frame laid them out: the canvas
+/// shows its background around the character, lit in the character's colour; the panels are another
+/// colour (their own background), not the canvas showing through.
+void check_window_pixels(const AppState& s, const render::Image& img) {
+  const auto& bg = s.view.render.background;
+  REQUIRE(img.width >= s.ui.canvas_x + s.ui.canvas_width);
+  REQUIRE(img.height >= s.ui.canvas_y + s.ui.canvas_height);
+  REQUIRE(s.ui.canvas_x > 0);  // the left column
+  REQUIRE(s.ui.canvas_x + s.ui.canvas_width < img.width);  // the Tools column
+  const int y0 = s.ui.canvas_y, y1 = s.ui.canvas_y + s.ui.canvas_height;
+  const Rect canvas{s.ui.canvas_x, y0, s.ui.canvas_x + s.ui.canvas_width, y1};
+  const Rect left{0, y0, s.ui.canvas_x, y1}, right{canvas.x1, y0, img.width, y1};
+
+  const double canvas_bg = share_of_colour(img, canvas, bg);
+  INFO("canvas " << canvas.x0 << ".." << canvas.x1 << " x " << y0 << ".." << y1 << ": background share " << canvas_bg);
+  CHECK(canvas_bg > 0.4);
+  for (const Rect& panel : {left, right}) {
+    const auto [colour, share] = dominant_colour(img, panel);
+    INFO("panel " << panel.x0 << ".." << panel.x1 << ": colour " << colour[0] << " " << colour[1] << " "
+                  << colour[2] << " on " << share << " of it");
+    CHECK(share_of_colour(img, panel, bg) < 0.02);
+    CHECK(share > 0.4);  // its own background
+    int distance = 0;
+    for (int c = 0; c < 3; ++c) distance += std::abs(colour[c] - int(std::lround(bg[c] * 255.0f)));
+    CHECK(distance > 12);
+  }
+
+  // The character: lit pixels of its colour in the canvas, around the canvas's middle.
+  long lit = 0, lit_middle = 0;
+  const int qx = (canvas.x1 - canvas.x0) / 4, qy = (y1 - y0) / 4;
+  const Rect middle{canvas.x0 + qx, y0 + qy, canvas.x1 - qx, y1 - qy};
+  for (int y = y0; y < y1; ++y)
+    for (int x = canvas.x0; x < canvas.x1; ++x)
+      if (lit_character_pixel(img.pixel(x, y), s.view.render.character_colour)) {
+        ++lit;
+        lit_middle += x >= middle.x0 && x < middle.x1 && y >= middle.y0 && y < middle.y1;
+      }
+  INFO("character pixels: " << lit << " of " << canvas.area() << ", " << lit_middle << " in the middle half");
+  CHECK(lit > canvas.area() / 50);
+  CHECK(lit_middle > lit / 2);
 }
 
 /// Opens a tree node of the left column, as a click would (`scope` is the panel's PushID).
@@ -71,13 +163,12 @@ TEST_CASE("the FBX importer lists a scene's meshes for a pick and imports them",
   REQUIRE(s.ui.fbx.scene);
   CHECK_FALSE(s.ui.fbx.names_decide);
   CHECK(s.document.character_path == cagelab_test::asset("character.obj"));
-  const render::Image img = frames_and_screenshot(*v, "fbx_importer_pick");
-  CHECK(img.width > 0);
+  check_window_pixels(s, frames_and_screenshot(*v, "fbx_importer_pick"));
 
   s.ui.fbx.cage = 1;
   REQUIRE(import_picked_meshes(s));
   bind(*v);
-  frames_and_screenshot(*v, "fbx_importer_imported");
+  check_window_pixels(s, frames_and_screenshot(*v, "fbx_importer_imported"));
   CHECK(s.document.cage_path == path + "#1");  // picked by hand: its index
   std::filesystem::remove_all(dir);
 }
@@ -87,7 +178,7 @@ TEST_CASE("the Animator with keyframes, playing, and after an undone keyframe ed
   AppState& s = v->state();
   bind(*v);
   s.ui.show_fbx_importer = false;  // room for the whole Animator
-  frames_and_screenshot(*v, "animator_empty", 4, true);
+  check_window_pixels(s, frames_and_screenshot(*v, "animator_empty", 4, true));
 
   const Eigen::MatrixXd rest = s.document.cage_pose;
   const double lift = 0.15 * s.scene.cage_diagonal;
@@ -100,21 +191,21 @@ TEST_CASE("the Animator with keyframes, playing, and after an undone keyframe ed
     REQUIRE(add_keyframe(s, default_keyframe_time(s)));
   }
   REQUIRE(jump_to_keyframe(s, 1));
-  frames_and_screenshot(*v, "animator_keyframes", 4, true);
+  check_window_pixels(s, frames_and_screenshot(*v, "animator_keyframes", 4, true));
   open_tree_node("animator", "Export frames");
   open_tree_node("animator", "Record video");
-  frames_and_screenshot(*v, "animator_exports", 4, true);
+  check_window_pixels(s, frames_and_screenshot(*v, "animator_exports", 4, true));
 
   REQUIRE(set_animation_interpolation(s, Interpolation::Smooth));
   toggle_playback(s);
   REQUIRE(s.animation.playing);
   advance_playback(s, 1.4);
-  frames_and_screenshot(*v, "animator_playing", 2, true);
+  check_window_pixels(s, frames_and_screenshot(*v, "animator_playing", 2, true));
   toggle_playback(s);
 
   REQUIRE(remove_keyframe(s, 3));
   REQUIRE(animation_track(s).size() == 3);
   REQUIRE(undo(s));
   CHECK(animation_track(s).size() == 4);
-  frames_and_screenshot(*v, "animator_after_undo", 4, true);
+  check_window_pixels(s, frames_and_screenshot(*v, "animator_after_undo", 4, true));
 }
