@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +52,14 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
   std::string file(const std::string& name) const { return (path / name).string(); }
 };
+
+/// Largest absolute entry (a plain loop: GCC 12 warns falsely on Eigen's AVX-512 max reduction).
+inline double max_abs(const Eigen::MatrixXd& M) {
+  double m = 0;
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i) m = std::max(m, std::abs(M(i, j)));
+  return m;
+}
 
 /// Same shape and the same bits.
 inline bool bit_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {

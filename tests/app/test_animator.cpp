@@ -34,7 +34,7 @@ Eigen::RowVector3d two_keyframes(AppState& s) {
   return d;
 }
 
-double max_abs(const Eigen::MatrixXd& A) { return A.cwiseAbs().maxCoeff(); }
+using cagelab_test::max_abs;
 
 }  // namespace
 

@@ -1,7 +1,6 @@
 // glTF export of an animation: the file is read back with tinygltf and every sampled frame checked
 // against the core deformation.
 #include <tiny_gltf.h>
-#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -15,21 +14,9 @@
 using namespace cagelab;
 using namespace cagelab::app;
 namespace fs = std::filesystem;
+using cagelab_test::TempDir;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("cagelab_gltf_" + std::to_string(::getpid()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
 
 /// A closed cube cage [-1, 1]^3, 8 vertices, 12 outward triangles.
 Mesh cube_cage() {
@@ -132,7 +119,7 @@ TEST_CASE("glTF export at the keyframes: counts, one-hot weights, positions = co
   REQUIRE(bind(character, cage, CoordKind::MeanValue, b).ok);
   const KeyframeTrack track = make_track(cage);
   TempDir dir;
-  const std::string path = dir / "anim.glb";
+  const std::string path = dir.file("anim.glb");
   GltfExportOptions o;
   Status s = export_animation_gltf(character, b, track, o, path);
   INFO(s.message);
@@ -165,7 +152,7 @@ TEST_CASE("glTF export at a chosen fps, with the cage, as .gltf text, Green coor
   KeyframeTrack track = make_track(cage);
   track.set_interpolation(Interpolation::Smooth);
   TempDir dir;
-  const std::string path = dir / "anim.gltf";
+  const std::string path = dir.file("anim.gltf");
   GltfExportOptions o;
   o.fps = 4;
   o.with_cage = true;
@@ -194,7 +181,7 @@ TEST_CASE("glTF export refuses bad input and keeps an existing file on failure o
   REQUIRE(bind(character, cage, CoordKind::MeanValue, b).ok);
   const KeyframeTrack track = make_track(cage);
   TempDir dir;
-  const std::string path = dir / "keep.glb";
+  const std::string path = dir.file("keep.glb");
   {
     std::ofstream out(path);
     out << "old";
@@ -204,7 +191,7 @@ TEST_CASE("glTF export refuses bad input and keeps an existing file on failure o
   CHECK_FALSE(s.ok);
   CHECK(s.message == "cancelled");
   CHECK_FALSE(export_animation_gltf(character, b, KeyframeTrack(8), o, path).ok);
-  CHECK_FALSE(export_animation_gltf(character, b, track, o, dir / "x.obj").ok);
+  CHECK_FALSE(export_animation_gltf(character, b, track, o, dir.file("x.obj")).ok);
   CHECK_FALSE(export_animation_gltf(cage, b, track, o, path).ok);  // wrong vertex count
   o.max_bytes = 100;
   s = export_animation_gltf(character, b, track, o, path);
@@ -213,5 +200,5 @@ TEST_CASE("glTF export refuses bad input and keeps an existing file on failure o
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK(text == "old");
-  CHECK_FALSE(fs::exists(dir / "x.obj"));
+  CHECK_FALSE(fs::exists(dir.file("x.obj")));
 }

@@ -1,7 +1,6 @@
 // Scene files through assimp: fixtures are written at test time from the project's OBJs (and small
 // meshes made here) with assimp's exporter, read back, and compared with the source vertex by vertex.
 #include <assimp/scene.h>
-#include <unistd.h>
 #include <zlib.h>
 
 #include <assimp/Exporter.hpp>
@@ -20,21 +19,9 @@
 using namespace cagelab;
 using namespace cagelab::app;
 namespace fs = std::filesystem;
+using cagelab_test::TempDir;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("cagelab_scene_" + std::to_string(::getpid()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
 
 Mesh load_obj(const std::string& path) {
   Mesh m;
@@ -44,7 +31,7 @@ Mesh load_obj(const std::string& path) {
   return m;
 }
 
-double max_abs(const Eigen::MatrixXd& V) { return V.cwiseAbs().maxCoeff(); }
+using cagelab_test::max_abs;
 
 /// A closed cube, 8 vertices in a deliberately scrambled order, 6 quads (outward, counter-clockwise).
 Mesh quad_cube(double size = 1.0) {
@@ -170,7 +157,7 @@ TEST_CASE("FBX made from the default scene's OBJs keeps the stored vertex order"
   const Mesh character = load_obj(std::string(CAGELAB_ASSETS) + "/character.obj");
   const Mesh cage = load_obj(std::string(CAGELAB_ASSETS) + "/cage.obj");
   TempDir dir;
-  const std::string path = dir / "scene.fbx";
+  const std::string path = dir.file("scene.fbx");
   Status s = write_scene_file(path, character, cage);
   INFO(s.message);
   REQUIRE(s.ok);
@@ -217,7 +204,7 @@ TEST_CASE("FBX quads: stored order of a scrambled cube, fan split, polygon count
   const Mesh inner = tetra(0.5, 0.5);
   TestNode cage{"Cage", -1, aiMatrix4x4(), {cube}, true};
   TestNode character{"Character", -1, aiMatrix4x4(), {inner}, false};
-  const std::string path = dir / "quads.fbx";
+  const std::string path = dir.file("quads.fbx");
   write_test_scene(path, "fbxa", {character, cage});
   Mesh ch, cg;
   const Status s = import_scene(path, ch, cg);
@@ -238,17 +225,17 @@ TEST_CASE("binary FBX geometry: assimp's binary output and a compressed file mad
   TempDir dir;
   const Mesh cube = quad_cube(1.5);
   TestNode cage{"Cage", -1, aiMatrix4x4(), {cube}, true};
-  write_test_scene(dir / "b.fbx", "fbx", {cage});
-  write_test_scene(dir / "a.fbx", "fbxa", {cage});
+  write_test_scene(dir.file("b.fbx"), "fbx", {cage});
+  write_test_scene(dir.file("a.fbx"), "fbxa", {cage});
   auto slurp = [](const std::string& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   };
   std::vector<StoredPolygonMesh> bin, txt;
-  Status s = read_fbx_polygon_meshes(slurp(dir / "b.fbx"), "b.fbx", bin);
+  Status s = read_fbx_polygon_meshes(slurp(dir.file("b.fbx")), "b.fbx", bin);
   INFO(s.message);
   REQUIRE(s.ok);
-  REQUIRE(read_fbx_polygon_meshes(slurp(dir / "a.fbx"), "a.fbx", txt).ok);
+  REQUIRE(read_fbx_polygon_meshes(slurp(dir.file("a.fbx")), "a.fbx", txt).ok);
   REQUIRE(bin.size() == 1);
   REQUIRE(txt.size() == 1);
   CHECK(bin[0].corners == txt[0].corners);
@@ -319,7 +306,7 @@ TEST_CASE("glTF and GLB keep the stored order at float precision", "[io][app]") 
   TestNode c{"Cage", -1, aiMatrix4x4(), {cage}, false};
   TestNode ch{"Character", -1, aiMatrix4x4(), {cube}, false};
   for (const char* fmt : {"glb2", "gltf2"}) {
-    const std::string path = dir / (std::string("s.") + (std::string(fmt) == "glb2" ? "glb" : "gltf"));
+    const std::string path = dir.file(std::string("s.") + (std::string(fmt) == "glb2" ? "glb" : "gltf"));
     write_test_scene(path, fmt, {c, ch});
     Mesh got_ch, got_cg;
     const Status s = import_scene(path, got_ch, got_cg);
@@ -337,7 +324,7 @@ TEST_CASE("Collada keeps the stored vertex order", "[io][app]") {
   const Mesh cage = load_obj(std::string(CAGELAB_ASSETS) + "/cage.obj");
   const Mesh cube = quad_cube(0.3);
   TempDir dir;
-  const std::string path = dir / "s.dae";
+  const std::string path = dir.file("s.dae");
   REQUIRE(write_scene_file(path, cube, cage).ok);
   Mesh ch, cg;
   Status s = import_scene(path, ch, cg);
@@ -351,9 +338,9 @@ TEST_CASE("Collada keeps the stored vertex order", "[io][app]") {
   require_same_faces(ch, cube);
 
   // Quads too.
-  write_test_scene(dir / "q.dae", "collada",
+  write_test_scene(dir.file("q.dae"), "collada",
                    {{"Cage", -1, {}, {cube}, true}, {"Character", -1, {}, {tetra(0.1, 0.1)}}});
-  s = import_scene(dir / "q.dae", ch, cg);
+  s = import_scene(dir.file("q.dae"), ch, cg);
   INFO(s.message);
   REQUIRE(s.ok);
   require_same_vertices(cg, cube, 1.2e-7 * max_abs(cube.V));
@@ -388,7 +375,7 @@ TEST_CASE("corners the stored geometry cannot explain are re-welded in order of 
   // Triangle strips are not followed by the stored-geometry reader: assimp's per-corner vertices are
   // re-welded, numbered in the order the faces first use them (3, 1, 2, 0 here).
   TempDir dir;
-  const std::string path = dir / "strip.dae";
+  const std::string path = dir.file("strip.dae");
   {
     std::ofstream out(path);
     out << R"(<?xml version="1.0" encoding="utf-8"?>
@@ -428,7 +415,7 @@ TEST_CASE("corners the stored geometry cannot explain are re-welded in order of 
 
 TEST_CASE("files assimp rejects fail with the file's name and change nothing", "[io][app]") {
   TempDir dir;
-  const std::string path = dir / "garbage.fbx";
+  const std::string path = dir.file("garbage.fbx");
   {
     std::ofstream out(path, std::ios::binary);
     for (int i = 0; i < 4096; ++i) out.put(char((i * 7919 + 13) & 0xff));
@@ -442,7 +429,7 @@ TEST_CASE("files assimp rejects fail with the file's name and change nothing", "
   CHECK(cg.V == cg0.V);
   CHECK(cg.F == cg0.F);
 
-  s = import_scene(dir / "missing.glb", ch, cg);
+  s = import_scene(dir.file("missing.glb"), ch, cg);
   REQUIRE_FALSE(s.ok);
   CHECK(s.message.find("missing.glb") != std::string::npos);
 
@@ -459,8 +446,8 @@ TEST_CASE("name rules: exact, any case, contains cage, largest other mesh, choic
   TempDir dir;
   const Mesh big = quad_cube(1.0), small = tetra(0.3, 0.1), cage = tetra(3.0, -1.0);
   auto read = [&](const std::string& name, const std::vector<TestNode>& nodes, SceneFile& scene) {
-    write_test_scene(dir / name, "glb2", nodes);
-    const Status s = read_scene(dir / name, scene);
+    write_test_scene(dir.file(name), "glb2", nodes);
+    const Status s = read_scene(dir.file(name), scene);
     INFO(s.message);
     REQUIRE(s.ok);
   };
@@ -493,19 +480,19 @@ TEST_CASE("name rules: exact, any case, contains cage, largest other mesh, choic
     CHECK(p.message.find("'A'") != std::string::npos);
     CHECK(p.message.find("'B'") != std::string::npos);
     std::vector<SceneMeshInfo> list;
-    REQUIRE(list_scene_meshes(dir / "d.glb", list).ok);
+    REQUIRE(list_scene_meshes(dir.file("d.glb"), list).ok);
     REQUIRE(list.size() == 2);
     CHECK(list[0].node_name == "A");
     CHECK(list[0].vertices == 4);
     CHECK(list[0].faces == 4);
     Mesh mc, mg;
-    REQUIRE(import_scene(dir / "d.glb", mc, mg, SceneChoice{0, 1}).ok);
+    REQUIRE(import_scene(dir.file("d.glb"), mc, mg, SceneChoice{0, 1}).ok);
     CHECK((mc.V - small.V).cwiseAbs().maxCoeff() <= 1e-6);
     CHECK((mg.V - cage.V).cwiseAbs().maxCoeff() <= 1e-6);
-    CHECK_FALSE(import_scene(dir / "d.glb", mc, mg, SceneChoice{1, 1}).ok);
-    CHECK_FALSE(import_scene(dir / "d.glb", mc, mg, SceneChoice{0, 7}).ok);
+    CHECK_FALSE(import_scene(dir.file("d.glb"), mc, mg, SceneChoice{1, 1}).ok);
+    CHECK_FALSE(import_scene(dir.file("d.glb"), mc, mg, SceneChoice{0, 7}).ok);
     SceneInput in;
-    in.fbx = dir / "d.glb";
+    in.fbx = dir.file("d.glb");
     in.fbx_character = 0;
     in.fbx_cage = 1;
     REQUIRE(load_scene(in, mc, mg).ok);
@@ -536,7 +523,7 @@ TEST_CASE("global transforms, mirrored nodes and nodes with several meshes", "[i
     if (!fbx) parts.push_back(b);
     const std::vector<TestNode> nodes = {
         {"Rig", -1, shift, {}}, {"Character", 0, scale, parts}, {"Cage", -1, mirror, {cage}}};
-    const std::string path = dir / (std::string("t.") + ext);
+    const std::string path = dir.file(std::string("t.") + ext);
     write_test_scene(path, fbx ? "fbxa" : std::string(ext) == "glb" ? "glb2" : "collada", nodes);
     SceneFile scene;
     const Status s = read_scene(path, scene);
@@ -571,12 +558,12 @@ TEST_CASE("global transforms, mirrored nodes and nodes with several meshes", "[i
 
 TEST_CASE("print_scene_info lists nodes, meshes and the picks", "[io][app]") {
   TempDir dir;
-  write_test_scene(dir / "i.glb", "glb2",
+  write_test_scene(dir.file("i.glb"), "glb2",
                    {{"Rig", -1, {}, {}}, {"Character", 0, {}, {tetra(1, 0)}}, {"Cage", -1, {}, {quad_cube(3)}}});
   SceneFile scene;
-  REQUIRE(read_scene(dir / "i.glb", scene).ok);
+  REQUIRE(read_scene(dir.file("i.glb"), scene).ok);
   std::ostringstream out;
-  print_scene_info(dir / "i.glb", scene, out);
+  print_scene_info(dir.file("i.glb"), scene, out);
   const std::string text = out.str();
   INFO(text);
   CHECK(text.find("Rig") != std::string::npos);

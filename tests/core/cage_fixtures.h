@@ -69,6 +69,46 @@ inline cagelab::Mesh box() {
   return M;
 }
 
+/// The unit box [0,1]³, 8 corners (bit 0 = x, bit 1 = y, bit 2 = z), 12 outward triangles.
+inline cagelab::Mesh unit_box() {
+  cagelab::Mesh m;
+  m.V.resize(8, 3);
+  for (int i = 0; i < 8; ++i) m.V.row(i) << (i & 1), (i >> 1) & 1, (i >> 2) & 1;
+  m.F.resize(12, 3);
+  m.F << 0, 2, 3, 0, 3, 1,  // z = 0
+      4, 5, 7, 4, 7, 6,     // z = 1
+      0, 1, 5, 0, 5, 4,     // y = 0
+      2, 6, 7, 2, 7, 3,     // y = 1
+      0, 4, 6, 0, 6, 2,     // x = 0
+      1, 3, 7, 1, 7, 5;     // x = 1
+  return m;
+}
+
+/// A generic tetrahedron near the corner one (origin and the unit axes) with no face aligned with a grid:
+/// outward counter-clockwise faces (0 2 1), (0 1 3), (0 3 2), (1 2 3).
+inline cagelab::Mesh tet_cage() {
+  cagelab::Mesh m;
+  m.V.resize(4, 3);
+  m.V << 0.03, -0.07, 0.01,  //
+      1.1, 0.13, -0.05,      //
+      0.17, 0.93, 0.09,      //
+      -0.06, 0.21, 1.07;
+  m.F.resize(4, 3);
+  m.F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+  return m;
+}
+
+/// A named cage of the suite the coordinate tests run over.
+struct CageCase {
+  const char* name;
+  cagelab::Mesh cage;
+};
+
+/// The suite: the box (convex, long thin faces), an icosphere and a bumpy sphere (non-convex).
+inline std::vector<CageCase> cages() {
+  return {{"box", box()}, {"icosphere", icosphere(2)}, {"bumpy sphere", bumpy_sphere(2)}};
+}
+
 /// Generalized winding number of p (1 inside a closed outward cage, 0 outside).
 inline double winding(const cagelab::Mesh& cage, const Eigen::Vector3d& p) {
   double w = 0;

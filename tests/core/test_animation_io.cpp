@@ -16,13 +16,7 @@ using cagelab::Status;
 
 namespace {
 
-/// Largest absolute entry (a plain loop: GCC 12 warns falsely on Eigen's AVX-512 max reduction).
-double max_abs(const Eigen::MatrixXd& M) {
-  double m = 0;
-  for (Eigen::Index j = 0; j < M.cols(); ++j)
-    for (Eigen::Index i = 0; i < M.rows(); ++i) m = std::max(m, std::abs(M(i, j)));
-  return m;
-}
+using cagelab_test::max_abs;
 
 Eigen::MatrixXd tetra_rest() {
   Eigen::MatrixXd C(4, 3);
@@ -53,13 +47,8 @@ bool same_track(const KeyframeTrack& a, const KeyframeTrack& b) {
   return true;
 }
 
-std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "cagelab_test_animation_io";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
-
 using cagelab_test::slurp;
+using cagelab_test::TempDir;
 
 }  // namespace
 
@@ -154,7 +143,8 @@ TEST_CASE("the writer refuses what the file cannot hold", "[anim][io]") {
 }
 
 TEST_CASE("saving to a file is atomic and a refused save keeps the old file", "[anim][io]") {
-  const std::string path = temp_path("walk.txt");
+  TempDir dir;
+  const std::string path = dir.file("walk.txt");
   KeyframeTrack t;
   REQUIRE(t.add(0.0, tetra_rest()));
   REQUIRE(t.add(1.0, (tetra_rest().array() * 2.0).matrix()));
@@ -166,8 +156,7 @@ TEST_CASE("saving to a file is atomic and a refused save keeps the old file", "[
   // A save that fails (wrong cage) leaves the file as it was.
   CHECK_FALSE(cagelab::write_animation(path, t, Eigen::MatrixXd::Zero(3, 3)));
   CHECK(slurp(path) == saved);
-  CHECK_FALSE(cagelab::write_animation(temp_path("no_such_dir/walk.txt"), t, tetra_rest()));
-  std::filesystem::remove(path);
+  CHECK_FALSE(cagelab::write_animation(dir.file("no_such_dir/walk.txt"), t, tetra_rest()));
 }
 
 TEST_CASE("the arm animation loads on its cage and survives save / load", "[anim][io]") {

@@ -47,12 +47,6 @@ KeyframeTrack cube_track(const Mesh& cage) {
   return t;
 }
 
-std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "cagelab_test_frame_export" / name;
-  std::filesystem::remove_all(dir);
-  return dir.string();
-}
-
 long files_in(const std::string& dir) {
   if (!std::filesystem::is_directory(dir)) return 0;
   long n = 0;
@@ -105,8 +99,9 @@ TEST_CASE("every exported frame is the deformation of the sampled pose", "[anim]
   for (Interpolation interp : {Interpolation::Linear, Interpolation::Smooth}) {
     KeyframeTrack t = cube_track(cage);
     t.set_interpolation(interp);
+    const cagelab_test::TempDir tmp;
     FrameExportOptions opt;
-    opt.directory = temp_dir(interpolation_name(interp));
+    opt.directory = tmp.file(interpolation_name(interp));
     opt.prefix = "cube";
     opt.fps = 4;
     opt.cage = true;
@@ -142,15 +137,15 @@ TEST_CASE("every exported frame is the deformation of the sampled pose", "[anim]
       CHECK(frame.V == b.deform(C));
       CHECK(frame.F == character.F);
     }
-    std::filesystem::remove_all(opt.directory);
   }
 }
 
 TEST_CASE("keyframes-only export writes the keyframe poses as PLY", "[anim][io]") {
   const Mesh cage = cube_cage(), character = inner_character();
   const KeyframeTrack t = cube_track(cage);
+  const cagelab_test::TempDir tmp;
   FrameExportOptions opt;
-  opt.directory = temp_dir("keys");
+  opt.directory = tmp.file("keys");
   opt.prefix = "k";
   opt.keyframes_only = true;
   opt.character = false;
@@ -165,14 +160,14 @@ TEST_CASE("keyframes-only export writes the keyframe poses as PLY", "[anim][io]"
     REQUIRE(read_mesh(written[i], m));
     CHECK(m.V == t.keyframe(i).pose);
   }
-  std::filesystem::remove_all(opt.directory);
 }
 
 TEST_CASE("a cancelled export stops after the frame it was at", "[anim]") {
   const Mesh cage = cube_cage(), character = inner_character();
   const KeyframeTrack t = cube_track(cage);
+  const cagelab_test::TempDir tmp;
   FrameExportOptions opt;
-  opt.directory = temp_dir("cancel");
+  opt.directory = tmp.file("cancel");
   opt.character = false;
   opt.cage = true;
   opt.fps = 8;
@@ -184,14 +179,14 @@ TEST_CASE("a cancelled export stops after the frame it was at", "[anim]") {
   CHECK(s.message == "cancelled");
   CHECK(written.size() == 2);  // progress at 0, after frame 0, after frame 1 → stop
   CHECK(files_in(opt.directory) == 2);
-  std::filesystem::remove_all(opt.directory);
 }
 
 TEST_CASE("exports that cannot work are refused before writing", "[anim]") {
   const Mesh cage = cube_cage(), character = inner_character();
   const KeyframeTrack t = cube_track(cage);
+  const cagelab_test::TempDir tmp;
   FrameExportOptions opt;
-  opt.directory = temp_dir("refused");
+  opt.directory = tmp.file("refused");
   CHECK_FALSE(export_frames(t, character, cage, nullptr, opt));  // the character needs a binding
   opt.character = false;
   CHECK_FALSE(export_frames(t, character, cage, nullptr, opt));  // nothing chosen

@@ -12,16 +12,7 @@ using namespace cagelab;
 
 namespace {
 
-struct Case {
-  const char* name;
-  Mesh cage;
-};
-
-std::vector<Case> cages() {
-  return {{"box", cagelab_test::box()},
-          {"icosphere", cagelab_test::icosphere(2)},
-          {"bumpy sphere", cagelab_test::bumpy_sphere(2)}};
-}
+using cagelab_test::cages;
 
 struct GC {
   Eigen::MatrixXd Phi, Psi;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cagelab/coords/harmonic.h"
+#include "core/cage_fixtures.h"
 #include "test_util.h"
 
 using cagelab::Mesh;
@@ -29,30 +30,8 @@ Mesh aligned_tet() {
   return m;
 }
 
-// A generic tetrahedron (no face aligned with the grid), same face order as aligned_tet().
-Mesh tet_cage() {
-  Mesh m = aligned_tet();
-  m.V << 0.03, -0.07, 0.01,  //
-      1.1, 0.13, -0.05,      //
-      0.17, 0.93, 0.09,      //
-      -0.06, 0.21, 1.07;
-  return m;
-}
-
-// The unit box [0,1]³, 8 corners (bit 0 = x, bit 1 = y, bit 2 = z), 12 outward triangles.
-Mesh box_cage() {
-  Mesh m;
-  m.V.resize(8, 3);
-  for (int i = 0; i < 8; ++i) m.V.row(i) << (i & 1), (i >> 1) & 1, (i >> 2) & 1;
-  m.F.resize(12, 3);
-  m.F << 0, 2, 3, 0, 3, 1,  // z = 0
-      4, 5, 7, 4, 7, 6,     // z = 1
-      0, 1, 5, 0, 5, 4,     // y = 0
-      2, 6, 7, 2, 7, 3,     // y = 1
-      0, 4, 6, 0, 6, 2,     // x = 0
-      1, 3, 7, 1, 7, 5;     // x = 1
-  return m;
-}
+using cagelab_test::tet_cage;  // a generic tetrahedron, same face order as aligned_tet()
+using cagelab_test::unit_box;
 
 // A closed UV sphere (ellipsoid) of rings × segments vertices plus two poles.
 Mesh ellipsoid_cage(int rings, int segs, double rx, double ry, double rz) {
@@ -162,7 +141,7 @@ TEST_CASE("harmonic: ellipsoid cage with ~100 handles", "[coords]") {
 }
 
 TEST_CASE("harmonic: box cage, planar grid of points", "[coords]") {
-  const Mesh cage = box_cage();
+  const Mesh cage = unit_box();
   Eigen::MatrixXd V(121, 3);
   for (int i = 0; i < 11; ++i)
     for (int j = 0; j < 11; ++j) V.row(11 * i + j) << 0.05 + 0.09 * i, 0.05 + 0.09 * j, 0.25;
@@ -179,7 +158,7 @@ TEST_CASE("harmonic: box cage, planar grid of points", "[coords]") {
 TEST_CASE("harmonic: a cage whose faces pass through grid nodes is reproduced exactly", "[coords]") {
   // Every Dirichlet neighbour of an unknown then lies on the cage, where the boundary values are exact,
   // and the 7-point Laplacian is exact on linear functions.
-  const Mesh box = box_cage();
+  const Mesh box = unit_box();
   Eigen::MatrixXd V = Eigen::MatrixXd::Constant(60, 3, 0.5) + 0.45 * Eigen::MatrixXd::Random(60, 3);
   Eigen::MatrixXd W;
   REQUIRE(cagelab::harmonic_coordinates(V, box, 16, W).ok);
@@ -223,7 +202,7 @@ TEST_CASE("harmonic: inward cage, open cage, points outside", "[coords]") {
     CHECK(W(1, 1) == Approx(0.0).margin(1e-12));
   }
   SECTION("an open cage binds with a warning") {
-    Mesh open = box_cage();
+    Mesh open = unit_box();
     open.F.conservativeResize(11, 3);
     const Eigen::MatrixXd P = Eigen::MatrixXd::Constant(5, 3, 0.5) + 0.2 * Eigen::MatrixXd::Random(5, 3);
     Eigen::MatrixXd W;

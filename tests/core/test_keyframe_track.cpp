@@ -11,13 +11,7 @@ using cagelab::KeyframeTrack;
 
 namespace {
 
-/// Largest absolute entry (a plain loop: GCC 12 warns falsely on Eigen's AVX-512 max reduction).
-double max_abs(const Eigen::MatrixXd& M) {
-  double m = 0;
-  for (Eigen::Index j = 0; j < M.cols(); ++j)
-    for (Eigen::Index i = 0; i < M.rows(); ++i) m = std::max(m, std::abs(M(i, j)));
-  return m;
-}
+using cagelab_test::max_abs;
 
 /// A pose of `n` vertices that depends on a seed, not affinely related to other seeds.
 Eigen::MatrixXd pose(long n, double seed) {

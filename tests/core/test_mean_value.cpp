@@ -11,16 +11,7 @@ using namespace cagelab;
 
 namespace {
 
-struct Case {
-  const char* name;
-  Mesh cage;
-};
-
-std::vector<Case> cages() {
-  return {{"box", cagelab_test::box()},
-          {"icosphere", cagelab_test::icosphere(2)},
-          {"bumpy sphere", cagelab_test::bumpy_sphere(2)}};
-}
+using cagelab_test::cages;
 
 Eigen::MatrixXd mvc(const Eigen::MatrixXd& V, const Mesh& cage) {
   Eigen::MatrixXd W;

@@ -6,31 +6,15 @@
 #include "cagelab/coords/harmonic.h"
 #include "cagelab/coords/mean_value.h"
 #include "cagelab/metrics.h"
+#include "core/cage_fixtures.h"
 #include "test_util.h"
 
 using cagelab::Mesh;
 
 namespace {
 
-// A generic tetrahedron (no face aligned with a grid), outward counter-clockwise faces.
-Mesh tet_cage() {
-  Mesh m;
-  m.V.resize(4, 3);
-  m.V << 0.03, -0.07, 0.01, 1.1, 0.13, -0.05, 0.17, 0.93, 0.09, -0.06, 0.21, 1.07;
-  m.F.resize(4, 3);
-  m.F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
-  return m;
-}
-
-// The unit box [0,1]³, 8 corners (bit 0 = x, bit 1 = y, bit 2 = z), 12 outward triangles.
-Mesh box_cage() {
-  Mesh m;
-  m.V.resize(8, 3);
-  for (int i = 0; i < 8; ++i) m.V.row(i) << (i & 1), (i >> 1) & 1, (i >> 2) & 1;
-  m.F.resize(12, 3);
-  m.F << 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5;
-  return m;
-}
+using cagelab_test::tet_cage;
+using cagelab_test::unit_box;
 
 // A (n+1)×(m+1) grid of points over [0, sx]×[0, sy] in the plane z = 0, two triangles per cell with
 // alternating diagonals.
@@ -237,7 +221,7 @@ TEST_CASE("metrics: tetrahedral cage, mean value and harmonic against barycentri
 }
 
 TEST_CASE("metrics: box cage with a planar grid of points", "[coords]") {
-  const Mesh cage = box_cage();
+  const Mesh cage = unit_box();
   // 3×3 points on the mid-plane z = 0.5 at x, y ∈ {0, 0.5, 1}: with the box's trilinear coordinates
   // corner (a, b, c) has weight |1-a-x| |1-b-y| / 2, non-zero on the 4 points of its quarter.
   Mesh plane = flat_grid(2, 2, 1.0, 1.0);
