@@ -5,6 +5,8 @@
 #include <map>
 #include <utility>
 
+#include "cagelab/normals.h"
+
 namespace cagelab::render {
 
 void flatten_positions(const Eigen::MatrixXd& V, std::vector<float>& out) {
@@ -32,37 +34,12 @@ std::vector<std::uint32_t> flatten_triangles(const Eigen::MatrixXi& F) {
 }
 
 void vertex_normals(const std::vector<float>& P, const std::vector<std::uint32_t>& T, std::vector<float>& N) {
-  N.assign(P.size(), 0.0f);
-  const size_t nt = T.size() / 3;
-  for (size_t f = 0; f < nt; ++f) {
-    const std::uint32_t a = T[3 * f], b = T[3 * f + 1], c = T[3 * f + 2];
-    const float* pa = &P[3 * a];
-    const float* pb = &P[3 * b];
-    const float* pc = &P[3 * c];
-    const float u0 = pb[0] - pa[0], u1 = pb[1] - pa[1], u2 = pb[2] - pa[2];
-    const float v0 = pc[0] - pa[0], v1 = pc[1] - pa[1], v2 = pc[2] - pa[2];
-    // The cross product's length is twice the area: summing it weights faces by area.
-    const float n0 = u1 * v2 - u2 * v1, n1 = u2 * v0 - u0 * v2, n2 = u0 * v1 - u1 * v0;
-    for (std::uint32_t i : {a, b, c}) {
-      N[3 * i] += n0;
-      N[3 * i + 1] += n1;
-      N[3 * i + 2] += n2;
-    }
-  }
-  const size_t nv = N.size() / 3;
-  for (size_t i = 0; i < nv; ++i) {
-    float* n = &N[3 * i];
-    const float l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (l > 0.0f && std::isfinite(l)) {
-      n[0] /= l;
-      n[1] /= l;
-      n[2] /= l;
-    } else {
-      n[0] = 0.0f;
-      n[1] = 0.0f;
-      n[2] = 1.0f;
-    }
-  }
+  using Rows = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  using Triangles = Eigen::Matrix<std::uint32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Eigen::Index nv = static_cast<Eigen::Index>(P.size() / 3), nt = static_cast<Eigen::Index>(T.size() / 3);
+  N.resize(P.size());
+  Eigen::Map<Rows>(N.data(), nv, 3) =
+      cagelab::vertex_normals(Eigen::Map<const Rows>(P.data(), nv, 3), Eigen::Map<const Triangles>(T.data(), nt, 3));
 }
 
 std::vector<std::uint32_t> unique_edges(const std::vector<std::uint32_t>& T) {

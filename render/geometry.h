@@ -10,8 +10,9 @@ namespace cagelab::render {
 void flatten_positions(const Eigen::MatrixXd& V, std::vector<float>& out);
 /// #F×3 ints → triangle index list.
 std::vector<std::uint32_t> flatten_triangles(const Eigen::MatrixXi& F);
-/// Area-weighted unit vertex normals of a triangle list over xyz float positions (zero-area
-/// neighbourhoods get (0, 0, 1)). `out` is resized to positions.size().
+/// cagelab::vertex_normals (normals.h) over xyz float positions and a triangle list: area-weighted,
+/// unit length, (0, 0, 1) where the triangles around a vertex have no area. `out` is resized to
+/// positions.size().
 void vertex_normals(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles,
                     std::vector<float>& out);
 /// Each undirected edge of the triangles once, as index pairs (sorted, so the result is deterministic).

@@ -11,24 +11,10 @@
 
 #include "cagelab/io/atomic_write.h"
 #include "cagelab/io/text_parse.h"
+#include "cagelab/normals.h"
 
 namespace cagelab::app {
 namespace {
-
-/// Area-weighted vertex normals (#V×3, unit length; zero for vertices of degenerate faces only).
-Eigen::MatrixXd vertex_normals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
-  for (long f = 0; f < F.rows(); ++f) {
-    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::RowVector3d n = (b - a).cross(c - a);  // length = twice the area
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
-  }
-  for (long i = 0; i < N.rows(); ++i) {
-    const double len = N.row(i).norm();
-    if (len > 0) N.row(i) /= len;
-  }
-  return N;
-}
 
 /// Builds one buffer of float / uint32 views and the accessors on them.
 class BufferBuilder {
@@ -160,7 +146,8 @@ Status export_animation_gltf(const Mesh& character, const Binding& binding, cons
   BufferBuilder buf(model);
 
   const Eigen::MatrixXf V0 = character.V.cast<float>();
-  const Eigen::MatrixXd N0 = options.normals ? vertex_normals(character.V, character.F) : Eigen::MatrixXd();
+  Eigen::MatrixXd N0;
+  if (options.normals) N0 = vertex_normals(character.V, character.F);
   const Eigen::MatrixXd& C0 = binding.rest_cage();
 
   tinygltf::Primitive body;
