@@ -30,7 +30,7 @@ if(CAGELAB_BUILD_APP)
   set_target_properties(cagelab-make-default-scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
 
-# Scene import (assimp, zlib for binary FBX arrays) and glTF export (tinygltf). tinygltf comes first:
-# Debian's libdraco (an assimp dependency) exports its own, older copy of tinygltf's symbols, and the
-# first library in the link line wins them.
-target_link_libraries(cagelab_app PUBLIC TinyGLTF::TinyGLTF assimp::assimp ZLIB::ZLIB)
+# Scene import (assimp, zlib for binary FBX arrays, pugixml for Collada's XML) and glTF export (tinygltf).
+# tinygltf comes first: Debian's libdraco (an assimp dependency) exports its own, older copy of
+# tinygltf's symbols, and the first library in the link line wins them.
+target_link_libraries(cagelab_app PUBLIC TinyGLTF::TinyGLTF assimp::assimp ZLIB::ZLIB pugixml::pugixml)

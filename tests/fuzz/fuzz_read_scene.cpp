@@ -1,16 +1,20 @@
-// libFuzzer target: the project's own readers of stored scene geometry (app/io/scene_import.cpp), which
-// run on every FBX and Collada file before assimp's result is used: the FBX node parser (ASCII and
-// binary, zlib-compressed arrays) and the Collada <mesh> reader. The same bytes go to both. A failed
-// read leaves the output untouched; a successful one gives meshes whose corner indices are all in
-// range and whose polygon sizes add up to the corners.
+// libFuzzer target: the project's own readers of stored scene geometry (app/io/scene_fbx_*.cpp and
+// app/io/scene_collada.cpp), which run on every FBX and Collada file before assimp's result is used: the
+// FBX node parsers (ASCII and binary, zlib-compressed arrays) and the Collada <mesh> walk over pugixml's
+// tree. The same bytes go to both. A failed read leaves the output untouched; a successful one gives
+// meshes whose corner indices are all in range and whose polygon sizes add up to the corners.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
-// The readers' translation unit, compiled into the target (linked with assimp and zlib).
-#include "app/io/scene_import.cpp"
+// The readers' translation units, compiled into the target (linked with zlib and pugixml; assimp is
+// not needed, as scene_import.cpp is left out).
+#include "app/io/scene_collada.cpp"
+#include "app/io/scene_fbx_ascii.cpp"
+#include "app/io/scene_fbx_binary.cpp"
+#include "app/io/scene_fbx_geometry.cpp"
 
 using cagelab::app::StoredPolygonMesh;
 

@@ -6,8 +6,9 @@
 #
 # TARGET is one of obj off ply weights animation session camera scene (default: all). The session target
 # includes app/io/session_file.cpp and the camera target render/camera.cpp, which need nlohmann-json (and
-# GLM) and the core only; the scene target includes app/io/scene_import.cpp (assimp, zlib). Exits 0 when every target ran its
-# time without a crash, 1 when one crashed (the reproducer path is printed), 2 on a build error.
+# GLM) and the core only; the scene target includes the FBX and Collada readers of app/io (zlib, pugixml).
+# Exits 0 when every target ran its time without a crash, 1 when one crashed (the reproducer path is
+# printed), 2 on a build error.
 # Environment: CXX (default clang++-14 or clang++), FUZZ_JOBS (parallel builds and runs, default 2),
 # FUZZ_BUILD_DIR (default <repo>/build-fuzz).
 set -u
@@ -52,12 +53,11 @@ build_one() {
     fi
   fi
   local libs=() extra=()
-  [ "$t" = obj ] && libs=(-ltinyobjloader_double)
   [ "$t" = session ] && extra=(-I "$repo" -DCAGELAB_TEST_DATA="\"$repo/tests/data\"")
   [ "$t" = camera ] && extra=(-I "$repo")
-  [ "$t" = scene ] && extra=(-I "$repo") && libs=(-lassimp -lz)
+  [ "$t" = scene ] && extra=(-I "$repo") && libs=(-lz -lpugixml)
   if ! "$CXX" -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-      -Wall -Wextra -I "$repo/core/include" -I /usr/include/eigen3 -DTINYOBJLOADER_USE_DOUBLE \
+      -Wall -Wextra -I "$repo/core/include" -I /usr/include/eigen3 \
       -MMD -MF "$bin.d" "$src" "${extra[@]}" -o "$bin.tmp" "${libs[@]}" > "$build/logs/build_$t.log" 2>&1; then
     echo "fuzz: building fuzz_read_$t failed:" >&2
     cat "$build/logs/build_$t.log" >&2
