@@ -1,8 +1,11 @@
-// cagelab-bench: binding and deformation timings for mean value and Green coordinates.
+// cagelab-bench: binding and deformation timings of every coordinate type of the table (coord_types.h).
 //
 //   cagelab-bench                      full run on generated scenes (and ../shared/data/ogre if present)
 //   cagelab-bench --quick              the same on small scenes, a few seconds
-//   cagelab-bench --mesh M --cage C --coords mvc|green [--threads N] [--repeat K] --csv
+//   cagelab-bench --mesh M --cage C --coords TOKEN [--grid N] [--threads N] [--repeat K] --csv
+//
+// Types solved on a grid (harmonic) cost a solve per cage vertex whatever the character's size: they
+// are timed, twice, on the scenes of at most 50k vertices in cages of at most 200 vertices.
 //
 // Times are wall-clock seconds; "ns/pair" is seconds × threads / (#vertices × #cage faces), i.e. the
 // cost of one (vertex, face) evaluation on one thread. The same figure from the process's CPU time is
@@ -137,9 +140,13 @@ struct BindSample {
   double seconds = 0, cpu = 0, system = 0;
 };
 
+/// The parameters of the types that take them (--grid ...).
+CoordParams g_params;
+
 BindSample bind_once(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, Binding& out) {
   BindOptions opt;
   opt.threads = threads;
+  opt.params = g_params;
   BindSample r;
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds(), k0 = system_seconds();
@@ -284,15 +291,24 @@ void bench_files_and_checks(const Scene& s, long rows, long cols, int threads) {
 }
 
 /// One scene, both kinds: bind (cold and warm), deformation and drag timings, with targets.
-void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
+void bench_scene(const Scene& s, int threads, int repeat, bool targets_in, bool quick) {
+  bool targets = targets_in;
   const long nv = s.character.vertex_count(), nc = s.cage.vertex_count(), nf = s.cage.face_count();
   std::printf("\n%s: %ld vertices, cage %ld vertices / %ld faces, %d threads\n", s.name.c_str(), nv, nc, nf, threads);
-  for (CoordKind kind : {CoordKind::MeanValue, CoordKind::Green}) {
+  for (const CoordType& type : coord_types()) {
+    const CoordKind kind = type.kind;
+    if (type.on_grid && (nv > 50000 || nc > 200)) {
+      std::printf("  %-8s (a grid solve per cage vertex: timed on scenes of at most 50k vertices and 200 cage "
+                  "vertices)\n", type.token);
+      continue;
+    }
+    // Targets of the closed-form kernels on this machine; the grid types have none.
     const bool mvc = kind == CoordKind::MeanValue;
+    targets = targets_in && (kind == CoordKind::MeanValue || kind == CoordKind::Green);
     Binding b;
-    const BindTimes t = time_bind(s.character, s.cage, kind, threads, repeat, &b);
+    const BindTimes t = time_bind(s.character, s.cage, kind, threads, type.on_grid ? (quick ? 1 : 2) : repeat, &b);
     if (!t.status) {
-      std::printf("  %-5s bind failed: %s\n", coord_kind_name(kind), t.status.message.c_str());
+      std::printf("  %-8s bind failed: %s\n", coord_kind_name(kind), t.status.message.c_str());
       continue;
     }
     std::vector<double> warm(t.seconds.begin() + 1, t.seconds.end()), warm_cpu(t.cpu.begin() + 1, t.cpu.end());
@@ -301,8 +317,12 @@ void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
     const double ns = ns_per_pair(wb, threads, nv, nf), ns_med = ns_per_pair(wm, threads, nv, nf);
     const double ns_cpu = ns_per_pair(best(warm_cpu), 1, nv, nf);  // CPU seconds already sum the threads
     const double ns_target = mvc ? 12.0 : 15.0;
-    std::printf("  %-5s bind first %.3f s, warm best %.3f s median %.3f s; %.2f ns/pair/thread (median %.2f)",
-                coord_kind_name(kind), first, wb, wm, ns, ns_med);
+    if (type.on_grid)  // its cost is the grid solve, not vertex-face pairs
+      std::printf("  %-8s bind first %.3f s, best %.3f s (grid %d)", coord_kind_name(kind), first, best(t.seconds),
+                  g_params.grid());
+    else
+      std::printf("  %-8s bind first %.3f s, warm best %.3f s median %.3f s; %.2f ns/pair/thread (median %.2f)",
+                  coord_kind_name(kind), first, wb, wm, ns, ns_med);
     if (targets) {
       std::printf("  [<= %.0f ns: %s]", ns_target, verdict(ns <= ns_target));
       if (nv >= 200000 && nc >= 500) {
@@ -314,7 +334,7 @@ void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
         // freed memory back to its host (free page reporting: within a few seconds here), which the host
         // must back again at the first touch of every page, whatever the page size; the first touch alone
         // of as many bytes, after the same wait, shows that share.
-        const long cols = mvc ? nc : nc + nf;
+        const long cols = type.face_terms ? nc + nf : nc;
         const double mb = static_cast<double>(nv) * static_cast<double>(cols) * 8.0 / 1e6;
         const double warm_system = median(std::vector<double>(t.system.begin() + 1, t.system.end()));
         const auto host_takes_back = [] { std::this_thread::sleep_for(std::chrono::seconds(4)); };
@@ -334,7 +354,9 @@ void bench_scene(const Scene& s, int threads, int repeat, bool targets) {
                       cold, cold_system, warm_system, cold - wb, verdict(cold - wb <= 0.2));
       }
     }
-    std::printf("\n        CPU time: %.2f ns/pair (best warm; the threads' CPU seconds, so waiting for a core does not count)", ns_cpu);
+    if (!type.on_grid)
+      std::printf("\n        CPU time: %.2f ns/pair (best warm; the threads' CPU seconds, so waiting for a core does not "
+                  "count)", ns_cpu);
     if (targets) std::printf("  [<= %.0f ns: %s]", ns_target, verdict(ns_cpu <= ns_target));
     std::printf("\n");
     if (!t.status.warnings.empty()) std::printf("        (%s)\n", t.status.warnings.front().c_str());
@@ -382,8 +404,10 @@ int run_csv(const std::string& mesh_path, const std::string& cage_path, const st
   s = read_mesh(cage_path, cage);
   if (!s) return std::fprintf(stderr, "cagelab-bench: %s\n", s.message.c_str()), 1;
   CoordKind kind;
-  if (!parse_coord_kind(coords, kind) || (kind != CoordKind::MeanValue && kind != CoordKind::Green))
-    return std::fprintf(stderr, "cagelab-bench: --coords must be mvc or green, not '%s'\n", coords.c_str()), 1;
+  if (!parse_coord_kind(coords, kind) || kind == CoordKind::None)
+    return std::fprintf(stderr, "cagelab-bench: --coords must be %s, not '%s'\n", coord_tokens().c_str(),
+                        coords.c_str()),
+           1;
   const int nt = resolve_thread_count(threads);
   std::printf("coords,vertices,cage_vertices,cage_faces,threads,run,cold,seconds,ns_per_pair,cpu_seconds,cpu_ns_per_pair,peak_mb\n");
   for (int r = 0; r < repeat; ++r) {
@@ -404,13 +428,16 @@ int run_csv(const std::string& mesh_path, const std::string& cage_path, const st
 
 int main(int argc, char** argv) {
   app::keep_freed_memory_for_reuse();  // as the viewer does
-  CLI::App app{"cagelab-bench: binding and deformation timings for mean value and Green coordinates"};
+  CLI::App app{"cagelab-bench: binding and deformation timings of every coordinate type"};
   std::string mesh, cage, coords = "mvc";
   int threads = 0, repeat = 0;
   bool csv = false, quick = false;
   app.add_option("--mesh", mesh, "Character mesh (.obj .off .ply) for a single-pair run");
   app.add_option("--cage", cage, "Closed triangle cage for a single-pair run");
-  app.add_option("--coords", coords, "mvc or green (single-pair run)");
+  app.add_option("--coords", coords, coord_tokens() + " (single-pair run)");
+  for (const CoordParam& p : coord_params())
+    app.add_option(std::string("--") + p.key, g_params.value[static_cast<size_t>(p.id)], p.help)
+        ->check(CLI::Range(p.min, p.max));
   app.add_option("--threads", threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
   app.add_option("--repeat", repeat, "Binds per measurement (default 5, 3 with --quick)")->check(CLI::Range(1, 1000));
   app.add_flag("--csv", csv, "Print one CSV row per bind (single-pair run)");
@@ -452,7 +479,7 @@ int main(int argc, char** argv) {
     else
       std::printf("(../shared/data/ogre not found: skipped)\n");
   }
-  for (const Scene& s : scenes) bench_scene(s, nt, repeat, true);
+  for (const Scene& s : scenes) bench_scene(s, nt, repeat, true, quick);
   std::printf("\npeak memory (ru_maxrss): %.0f MB\n", peak_rss_mb());
   bench_files_and_checks(scenes.front(), quick ? 20000 : 200000, quick ? 100 : 500, nt);
   return 0;

@@ -1,9 +1,5 @@
 #include "app/cli/cli.h"
 
-#include "app/cli/compare.h"
-#include "app/cli/export_gltf.h"
-#include "app/cli/render.h"
-
 #include <exception>
 #include <iostream>
 
@@ -13,10 +9,13 @@ int run_cli(int argc, char** argv) {
   CLI::App cli{"CageLab: cage-based deformation of 3D characters"};
   cli.set_version_flag("--version", std::string("cagelab ") + CAGELAB_VERSION);
   CommandRunner run;
-  add_core_commands(cli, run);
+  add_coords_command(cli, run);
+  add_info_command(cli, run);
+  add_weights_deform_commands(cli, run);
   add_viewer_commands(cli, run);
-  add_anim_commands(cli, run);
-  add_gltf_command(cli, run);
+  add_snapshot_command(cli, run);
+  add_export_frames_command(cli, run);
+  add_gltf_commands(cli, run);
   add_render_command(cli, run);
   add_compare_command(cli, run);
   try {

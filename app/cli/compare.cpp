@@ -1,7 +1,7 @@
 // compare: binds the character with each listed coordinate type and prints one row per type: bind
 // time, weight memory, the weight metrics of cagelab/metrics.h, the rest reproduction error and, with
 // --pose, how far each type's deformation is from the first type's.
-#include "app/cli/compare.h"
+#include "app/cli/cli.h"
 
 #include <unistd.h>
 
@@ -15,9 +15,7 @@
 #include <vector>
 
 #include "app/cli/output.h"
-#include "app/state/coords_compute.h"
-#include "app/cli/scene_input.h"
-#include "cagelab/coords/harmonic.h"
+#include "app/cli/options.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/metrics.h"
 
@@ -28,10 +26,8 @@ int fail_message(const std::string& message) { return fail(Status::error(message
 
 struct CompareArgs {
   SceneInput scene;
-  std::string coords;
+  BindInput bind;
   std::string pose;
-  int grid = 64;
-  int threads = 0;
   bool csv = false;
   bool json = false;
 };
@@ -58,7 +54,12 @@ const std::vector<std::string> kColumns = {"coords",
                                            "smoothness_dirichlet",
                                            "rest_error",
                                            "pose_max_diff",
-                                           "pose_rms_diff"};
+                                           "pose_rms_diff",
+                                           "non_negative",
+                                           "linear_precision",
+                                           "interpolating"};
+
+
 
 std::string number(double x, int digits) {
   char buf[64];
@@ -80,7 +81,10 @@ std::vector<std::string> cells(const CompareRow& r, int digits) {
           number(m.smoothness_dirichlet, digits),
           number(r.rest_error, digits),
           r.has_pose ? number(r.pose.max, digits) : "",
-          r.has_pose ? number(r.pose.rms, digits) : ""};
+          r.has_pose ? number(r.pose.rms, digits) : "",
+          holds_word(coord_type(r.kind).non_negative),
+          holds_word(coord_type(r.kind).linear_precision),
+          holds_word(coord_type(r.kind).interpolating)};
 }
 
 void print_csv(const std::vector<CompareRow>& rows) {
@@ -119,7 +123,7 @@ void print_json(const std::vector<CompareRow>& rows, const CompareArgs& a, const
   j["vertices"] = character.vertex_count();
   j["cage_vertices"] = cage.vertex_count();
   j["cage_faces"] = cage.face_count();
-  j["harmonic_grid"] = a.grid;
+  for (const CoordParam& p : coord_params()) j[p.key] = a.bind.params[p.id];
   j["locality_falloff_band_width"] = falloff_band_width;
   j["rows"] = nlohmann::ordered_json::array();
   for (const CompareRow& r : rows) {
@@ -139,48 +143,29 @@ void print_json(const std::vector<CompareRow>& rows, const CompareArgs& a, const
     o["pose_rms_diff"] = r.has_pose ? nlohmann::ordered_json(r.pose.rms) : nlohmann::ordered_json();
     // Mean weight per distance band from the handles (NaN, written as null, for empty bands).
     o["locality_falloff_profile"] = m.locality_falloff_profile;
+    const CoordType& t = coord_type(r.kind);
+    o["non_negative"] = holds_word(t.non_negative);
+    o["linear_precision"] = holds_word(t.linear_precision);
+    o["interpolating"] = holds_word(t.interpolating);
     j["rows"].push_back(std::move(o));
   }
   std::cout << j.dump(2) << "\n";
 }
 
-Status parse_kinds(const std::string& list, std::vector<CoordKind>& kinds) {
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-    item = b == std::string::npos ? "" : item.substr(b, e - b + 1);
-    CoordKind k = CoordKind::None;
-    if (!parse_coord_kind(item, k) || k == CoordKind::None)
-      return Status::error("--coords: unknown coordinates '" + item + "' (use mvc, green, harmonic)");
-    for (CoordKind seen : kinds)
-      if (seen == k) return Status::error(std::string("--coords: ") + coord_kind_name(k) + " is listed twice");
-    kinds.push_back(k);
-  }
-  if (kinds.empty()) return Status::error("--coords: give at least one of mvc, green, harmonic");
-  return Status::success();
-}
-
 int run_compare(const CompareArgs& a) {
   std::vector<CoordKind> kinds;
-  Status s = parse_kinds(a.coords, kinds);
+  Status s = parse_coords_list(a.bind.coords.empty() ? "all" : a.bind.coords, kinds);
   if (!s) return fail(s);
-  if (a.grid < harmonic_grid_min || a.grid > harmonic_grid_max)
-    return fail_message("--grid " + std::to_string(a.grid) + " is out of range (" + std::to_string(harmonic_grid_min) + "-" +
-                std::to_string(harmonic_grid_max) + ")");
   Mesh character, cage, pose;
-  s = load_scene(a.scene, character, cage);
+  s = read_scene_input(a.scene, character, cage);
   if (!s) return fail(s);
   print_warnings(s);
   const bool has_pose = !a.pose.empty();
   if (has_pose) {
     s = read_mesh(a.pose, pose);
     if (!s) return fail(s);
-    if (pose.vertex_count() != cage.vertex_count())
-      return fail_message(a.pose + ": the pose has " + std::to_string(pose.vertex_count()) + " vertices but the cage has " +
-                  std::to_string(cage.vertex_count()));
-    if (pose.F.rows() != cage.F.rows() || pose.F != cage.F)
-      return fail_message(a.pose + ": the pose's faces differ from the cage's");
+    s = check_cage_pose(a.pose, pose, cage);
+    if (!s) return fail(s);
   }
 
   const double diag = bbox_diagonal(character.V);
@@ -189,31 +174,16 @@ int run_compare(const CompareArgs& a) {
   for (CoordKind kind : kinds) {
     CompareRow row;
     row.kind = kind;
-    const Progress progress = stderr_progress(std::string("binding ") + coord_kind_label(kind), true);
     Eigen::MatrixXd rest, posed;
+    Binding b;
     auto t0 = std::chrono::steady_clock::now();
-    if (kind == CoordKind::Harmonic) {
-      Eigen::MatrixXd W;
-      s = compute_harmonic(character.V, cage, a.grid, W, progress, a.threads);
-      row.bind_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!s) return fail_message(std::string(coord_kind_name(kind)) + ": " + s.message);
-      row.weight_bytes = static_cast<long long>(W.size()) * static_cast<long long>(sizeof(double));
-      row.metrics = weight_metrics(character.V, character.F, cage.V, W);
-      rest = W * cage.V;
-      if (has_pose) posed = W * pose.V;
-    } else {
-      Binding b;
-      BindOptions opt;
-      opt.threads = a.threads;
-      opt.harmonic_grid = a.grid;
-      s = compute_binding(character, cage, kind, b, progress, opt);
-      row.bind_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!s) return fail_message(std::string(coord_kind_name(kind)) + ": " + s.message);
-      row.weight_bytes = static_cast<long long>(b.W().size() + b.Psi().size()) * static_cast<long long>(sizeof(double));
-      row.metrics = weight_metrics(character.V, character.F, cage.V, b.W());
-      rest = b.deform(cage.V);
-      if (has_pose) posed = b.deform(pose.V);
-    }
+    s = bind_for_command(a.bind, kind, character, cage, a.scene.cage_name(), b);
+    row.bind_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!s) return fail_message(std::string(coord_kind_name(kind)) + ": " + s.message);
+    row.weight_bytes = static_cast<long long>(b.W().size() + b.Psi().size()) * static_cast<long long>(sizeof(double));
+    row.metrics = weight_metrics(character.V, character.F, cage.V, b.W());
+    rest = b.deform(cage.V);
+    if (has_pose) posed = b.deform(pose.V);
     for (const std::string& w : s.warnings)
       std::cerr << "cagelab: warning: " << coord_kind_name(kind) << ": " << w << "\n";
     row.rest_error = cagelab::rest_error(character.V, rest);
@@ -243,14 +213,14 @@ void add_compare_command(CLI::App& cli, CommandRunner& run) {
       "Bind with several coordinate types and compare them: time, memory, sign, locality, smoothness, "
       "rest error and pose differences");
   add_scene_options(c, a->scene);
-  c->add_option("--coords", a->coords, "Comma-separated coordinate types, e.g. mvc,green,harmonic")->required();
-  c->add_option("--grid", a->grid, "Harmonic grid cells on the longest side (32-128)")
-      ->check(CLI::Range(harmonic_grid_min, harmonic_grid_max));
+  BindOptionsSpec spec;
+  spec.weights = false;
+  add_bind_options(c, a->bind, spec);
+  c->get_option("--coords")->description("Comma-separated coordinate types (" + coord_tokens("", ", ") + ") or all (default)");
   c->add_option("--pose", a->pose,
                 "A posed cage (same vertex count and faces as --cage): deformation differences to the first type");
   CLI::Option* csv = c->add_flag("--csv", a->csv, "Print CSV instead of a table");
   c->add_flag("--json", a->json, "Print JSON instead of a table")->excludes(csv);
-  c->add_option("--threads", a->threads, "Worker threads (0 = all cores)");
   c->callback([a, &run] { run = [a] { return run_compare(*a); }; });
 }
 

@@ -1,4 +1,5 @@
-// The animation commands that need no OpenGL: export-frames.
+// `cagelab export-frames`: the deformed character and/or the posed cage of an animation, one mesh file
+// per frame (no OpenGL).
 #include <unistd.h>
 
 #include <chrono>
@@ -10,21 +11,18 @@
 
 #include "app/cli/cli.h"
 #include "app/cli/output.h"
-#include "app/state/coords_compute.h"
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 #include "cagelab/animation_io.h"
 #include "cagelab/frame_export.h"
 #include "cagelab/keyframe_track.h"
-#include "cagelab/weights_io.h"
 
 namespace cagelab::app {
 namespace {
 
 struct ExportFramesArgs {
   SceneInput scene;
+  BindInput bind;
   std::string anim;
-  std::string coords;
-  std::string weights;
   std::string what = "character";
   std::string format = "obj";
   std::string interpolation = "linear";
@@ -33,28 +31,7 @@ struct ExportFramesArgs {
   double fps = 30;
   bool keyframes_only = false;
   bool binary_ply = true;
-  int threads = 0;
 };
-
-/// Binds the character to the cage: from a weights file when given, otherwise by computing `coords`.
-Status bind_scene(const ExportFramesArgs& a, const Mesh& character, const Mesh& cage, Binding& b) {
-  CoordKind kind = CoordKind::MeanValue;
-  if (!a.coords.empty() && (!parse_coord_kind(a.coords, kind) || kind == CoordKind::None))
-    return Status::error("unknown coordinates '" + a.coords + "' (use mvc, green or harmonic)");
-  if (!a.weights.empty()) {
-    WeightsFile wf;
-    Status s =
-        read_weights(a.weights, character.vertex_count(), cage.vertex_count(), cage.face_count(), wf, kind, a.threads);
-    if (!s) return s;
-    s = Binding::from_weights(cage, wf.kind, std::move(wf.W), std::move(wf.Psi), b);
-    if (!s) return Status::error(a.weights + ": " + s.message);
-    return s;
-  }
-  BindOptions opt;
-  opt.threads = a.threads;
-  return compute_binding(character, cage, kind, b, stderr_progress(std::string("binding ") + coord_kind_label(kind)),
-                       opt);
-}
 
 int run_export_frames(const ExportFramesArgs& a) {
   FrameExportOptions opt;
@@ -83,7 +60,7 @@ int run_export_frames(const ExportFramesArgs& a) {
   if (opt.prefix.empty()) opt.prefix = "frame";
 
   Mesh character, cage;
-  Status s = load_scene(a.scene, character, cage);
+  Status s = read_scene_input(a.scene, character, cage);
   if (!s) return fail(s);
   print_warnings(s);
   KeyframeTrack track;
@@ -93,7 +70,7 @@ int run_export_frames(const ExportFramesArgs& a) {
 
   Binding binding;
   if (opt.character) {
-    s = bind_scene(a, character, cage, binding);
+    s = bind_for_command(a.bind, character, cage, a.scene.cage_name(), binding);
     if (!s) return fail(s);
     print_warnings(s);
   }
@@ -109,22 +86,19 @@ int run_export_frames(const ExportFramesArgs& a) {
 
 }  // namespace
 
-void add_anim_commands(CLI::App& cli, CommandRunner& run) {
+void add_export_frames_command(CLI::App& cli, CommandRunner& run) {
   auto ea = std::make_shared<ExportFramesArgs>();
   CLI::App* ce = cli.add_subcommand(
       "export-frames", "Write the deformed character and/or posed cage of an animation, one mesh file per frame");
   add_scene_options(ce, ea->scene);
   ce->add_option("--anim", ea->anim, "Animation file (original CageLab format: k and c lines)")->required();
-  ce->add_option("--coords", ea->coords, "mvc, green or harmonic (default mvc), computed now unless --weights");
-  ce->add_option("--weights", ea->weights, "Weights file saved by `cagelab weights` (instead of computing)");
-  ce->add_option("--fps", ea->fps, "Frames per second: frame k is at k / fps seconds (default 30)")
-      ->check(CLI::PositiveNumber);
+  add_bind_options(ce, ea->bind);
+  add_fps_option(ce, ea->fps, "Frames per second: frame k is at k / fps seconds (default 30)");
   ce->add_option("--what", ea->what, "character, cage or both (default character)");
   ce->add_option("--format", ea->format, "obj or ply (default obj)");
   ce->add_flag("!--ascii", ea->binary_ply, "Write PLY as ascii instead of binary");
   ce->add_option("--interpolation", ea->interpolation, "linear (as the original) or smooth (default linear)");
   ce->add_flag("--keyframes-only", ea->keyframes_only, "One file per keyframe instead of every 1 / fps seconds");
-  ce->add_option("--threads", ea->threads, "Worker threads for binding (0 = all cores)");
   ce->add_option("-o,--output", ea->output, "Output folder (created when missing)")->required();
   ce->add_option("--prefix", ea->prefix,
                  "File name prefix: <prefix>_<frame>_<time>.<ext>, the cage as <prefix>_cage_... "

@@ -1,5 +1,5 @@
 // export-gltf: an animation as glTF 2 morph targets; export-scene: the pair as one scene file.
-#include "app/cli/export_gltf.h"
+#include "app/cli/cli.h"
 
 #include <unistd.h>
 
@@ -8,57 +8,39 @@
 #include <memory>
 
 #include "app/cli/output.h"
-#include "app/state/coords_compute.h"
 #include "app/io/gltf_export.h"
 #include "app/io/scene_import.h"
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 #include "cagelab/animation_io.h"
-#include "cagelab/weights_io.h"
 
 namespace cagelab::app {
 namespace {
 
 struct GltfArgs {
   SceneInput scene;
+  BindInput bind;
   std::string anim;
-  std::string coords = "mvc";
-  std::string weights;
   std::string output;
   double fps = 0;
   bool with_cage = false;
   bool step = false;
   bool smooth = false;
   bool no_normals = false;
-  int threads = 0;
 };
 
 int run_export_gltf(const GltfArgs& a) {
   Mesh character, cage;
-  Status s = load_scene(a.scene, character, cage);
+  Status s = read_scene_input(a.scene, character, cage);
   if (!s) return fail(s);
   print_warnings(s);
-  CoordKind kind = CoordKind::None;
-  if (!parse_coord_kind(a.coords, kind) || kind == CoordKind::None)
-    return fail(Status::error("unknown coordinates '" + a.coords + "' (use mvc, green or harmonic)"));
   KeyframeTrack track;
   track.set_interpolation(a.smooth ? Interpolation::Smooth : Interpolation::Linear);
   s = read_animation(a.anim, cage.V, track);
   if (!s) return fail(s);
   Binding b;
-  if (!a.weights.empty()) {
-    WeightsFile wf;
-    s = read_weights(a.weights, character.vertex_count(), cage.vertex_count(), cage.face_count(), wf, kind, a.threads);
-    if (!s) return fail(s);
-    s = Binding::from_weights(cage, wf.kind, std::move(wf.W), std::move(wf.Psi), b);
-    if (!s) return fail(Status::error(a.weights + ": " + s.message));
-  } else {
-    BindOptions opt;
-    opt.threads = a.threads;
-    s = compute_binding(character, cage, kind, b, stderr_progress(std::string("binding ") + coord_kind_label(kind), true),
-                      opt);
-    if (!s) return fail(s);
-    print_warnings(s);
-  }
+  s = bind_for_command(a.bind, character, cage, a.scene.cage_name(), b);
+  if (!s) return fail(s);
+  print_warnings(s);
   GltfExportOptions o;
   o.fps = a.fps;
   o.with_cage = a.with_cage;
@@ -79,7 +61,7 @@ struct SceneArgs {
 
 int run_export_scene(const SceneArgs& a) {
   Mesh character, cage;
-  Status s = load_scene(a.scene, character, cage);
+  Status s = read_scene_input(a.scene, character, cage);
   if (!s) return fail(s);
   print_warnings(s);
   s = write_scene_file(a.output, character, cage);
@@ -89,20 +71,17 @@ int run_export_scene(const SceneArgs& a) {
 
 }  // namespace
 
-void add_gltf_command(CLI::App& cli, CommandRunner& run) {
+void add_gltf_commands(CLI::App& cli, CommandRunner& run) {
   auto ga = std::make_shared<GltfArgs>();
   CLI::App* g = cli.add_subcommand("export-gltf", "Write an animation as a glTF file of morph targets (.glb, .gltf)");
   add_scene_options(g, ga->scene);
   g->add_option("--anim", ga->anim, "Animation file (keyframes of cage displacements)")->required();
-  g->add_option("--coords", ga->coords, "mvc, green or harmonic (default mvc)");
-  g->add_option("--weights", ga->weights, "Weights file saved by `cagelab weights` (instead of computing)");
-  g->add_option("--fps", ga->fps, "Sample at this many frames per second (default: at the keyframes)")
-      ->check(CLI::PositiveNumber);
+  add_bind_options(g, ga->bind);
+  add_fps_option(g, ga->fps, "Sample at this many frames per second (default: at the keyframes)");
   g->add_flag("--with-cage", ga->with_cage, "Also write the cage, animated, as a second mesh");
   g->add_flag("--step", ga->step, "Hold each sample until the next (STEP) instead of blending (LINEAR)");
   g->add_flag("--smooth", ga->smooth, "Interpolate the keyframes smoothly (with --fps) instead of linearly");
   g->add_flag("--no-normals", ga->no_normals, "Leave out vertex normals and their morph deltas");
-  g->add_option("--threads", ga->threads, "Worker threads (0 = all cores)");
   g->add_option("-o,--output", ga->output, "Output file (.glb or .gltf)")->required();
   g->callback([ga, &run] { run = [ga] { return run_export_gltf(*ga); }; });
 

@@ -1,7 +1,7 @@
 // `cagelab render --mesh M --cage C --anim A (-o frames_dir | --video out.mp4)`: frame k of the
 // animation at t = k / fps (0 to the duration inclusive), rendered in a hidden window's framebuffer
 // through the same document commands the viewer uses.
-#include "app/cli/render.h"
+#include "app/cli/cli.h"
 
 #include <unistd.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "app/state/commands.h"
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 #include "app/cli/snapshot.h"
 #include "app/io/video_export.h"
 #include "app/viewer/viewer.h"
@@ -25,8 +25,8 @@ namespace {
 
 struct RenderArgs {
   SceneInput scene;
+  BindInput bind;
   std::string anim;
-  std::string coords = "mvc";
   std::string interpolation = "linear";
   std::string camera;
   std::string size = "1280x720";
@@ -47,7 +47,8 @@ int run_render(const RenderArgs& a) {
   if (!a.video.empty() && (width % 2 || height % 2))
     return render_failure("--size: a video needs an even width and height (yuv420p), got " + a.size);
   CoordKind kind = CoordKind::MeanValue;
-  if (!parse_coord_kind(a.coords, kind)) return render_failure("--coords: '" + a.coords + "' (expected mvc, green or none)");
+  Status st = parse_coords_option(a.bind.coords, kind, true);
+  if (!st) return render_failure(st.message);
   Interpolation interp = Interpolation::Linear;
   if (!parse_interpolation(a.interpolation, interp))
     return render_failure("--interpolation: '" + a.interpolation + "' (expected linear or smooth)");
@@ -58,37 +59,30 @@ int run_render(const RenderArgs& a) {
   s.document.coords = kind;
   auto character = std::make_shared<Mesh>();
   auto cage = std::make_shared<Mesh>();
-  Status st = load_scene(a.scene, *character, *cage);
+  st = read_scene_input(a.scene, *character, *cage);
   if (!st) return render_failure(st.message);
   KeyframeTrack track;
   track.set_interpolation(interp);
   st = read_animation(a.anim, cage->V, track);
   if (!st) return render_failure(st.message);
   if (track.empty()) return render_failure(a.anim + ": no keyframes");
-  const std::string mesh_name = a.scene.fbx.empty() ? a.scene.mesh : a.scene.fbx + "#Character";
-  const std::string cage_name = a.scene.fbx.empty() ? a.scene.cage : a.scene.fbx + "#Cage";
-  if (!apply(s, ReplaceScene{character, mesh_name, cage, cage_name})) return render_failure("empty character or cage");
-  if (kind != CoordKind::None) {
-    start_compute_weights(s, {kind});
-    wait_for_weights(s);
-    if (!s.scene.binding) return render_failure("could not bind the character to the cage");
-  }
+  if (!apply(s, ReplaceScene{character, a.scene.character_name(), cage, a.scene.cage_name()}))
+    return render_failure("empty character or cage");
+  if (!bind_document(s, a.bind, kind, a.scene.cage_name())) return 1;
   s.ui.canvas_width = width;
   s.ui.canvas_height = height;
 
   // The camera frames the character and every keyframe's cage, so nothing leaves the picture.
   render::Camera& cam = s.view.camera;
   cam.rotation = render::default_camera_rotation();
-  Eigen::RowVector3d lo = character->V.colwise().minCoeff(), hi = character->V.colwise().maxCoeff();
-  for (const Keyframe& k : track.keyframes()) {
-    lo = lo.cwiseMin(k.pose.colwise().minCoeff());
-    hi = hi.cwiseMax(k.pose.colwise().maxCoeff());
-  }
+  BoundingBox box = bounding_box(character->V);
+  for (const Keyframe& k : track.keyframes()) box.extend(k.pose);
+  const Eigen::RowVector3d &lo = box.min, &hi = box.max;
   cam.frame({lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, double(width) / height);
   if (!a.camera.empty() && !load_camera(s, a.camera)) return 1;
-  const Eigen::RowVector3d c = 0.5 * (lo + hi);
+  const Eigen::RowVector3d c = box.centre();
   cam.scene_centre = {c[0], c[1], c[2]};
-  cam.scene_radius = 0.5 * (hi - lo).norm();
+  cam.scene_radius = 0.5 * box.diagonal();
   s.view.render.handle_radius = handle_radius(s);
 
   std::string error;
@@ -146,10 +140,11 @@ void add_render_command(CLI::App& cli, CommandRunner& run) {
       "render", "Render an animation offscreen at a fixed time step to a PNG sequence or an MP4 (needs a display)");
   add_scene_options(c, ra->scene);
   c->add_option("--anim", ra->anim, "Animation file (original CageLab format: k and c lines)")->required();
-  c->add_option("--coords", ra->coords, "mvc, green or none (default mvc)");
+  BindOptionsSpec spec;
+  spec.allow_none = true;
+  add_bind_options(c, ra->bind, spec);
   c->add_option("--interpolation", ra->interpolation, "linear or smooth (default linear)");
-  c->add_option("--fps", ra->fps, "Frames per second: frame k is at k / fps seconds (default 30)")
-      ->check(CLI::PositiveNumber);
+  add_fps_option(c, ra->fps, "Frames per second: frame k is at k / fps seconds (default 30)");
   c->add_option("--size", ra->size, "Image size WxH (default 1280x720; even for a video)");
   c->add_option("--camera", ra->camera, "Camera JSON saved by the viewer (default: frame the animation)");
   c->add_option("-o,--output", ra->output, "Folder for frame_00000.png, frame_00001.png, ...");

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <iostream>
 
+#include "app/cli/cli.h"
+#include "app/cli/output.h"
 #include "app/state/commands.h"
 #include "app/viewer/viewer.h"
 #include "render/canvas.h"
@@ -44,6 +46,28 @@ bool parse_index_list(const std::string& text, std::vector<int>& out, std::strin
   return true;
 }
 
+bool bind_document(AppState& s, const BindInput& in, CoordKind kind, const std::string& cage_name) {
+  if (kind == CoordKind::None && in.weights.empty()) return true;
+  auto binding = std::make_shared<Binding>();
+  const Status b = bind_for_command(in, kind, *s.document.character, *s.document.cage, cage_name, *binding);
+  if (!b) {
+    fail(b);
+    return false;
+  }
+  print_warnings(b);
+  const CoordKind bound = binding->kind();
+  replace_cached_binding(s, std::move(binding), in.weights.empty() ? std::string("computed") : in.weights);
+  if (s.document.coords == bound)
+    refresh_scene(s);
+  else
+    apply(s, SetCoords{bound});
+  if (!s.scene.binding) {
+    fail(Status::error("could not bind the character to the cage"));
+    return false;
+  }
+  return true;
+}
+
 int run_snapshot(const SnapshotOptions& o) {
   auto fail = [](const std::string& m) {
     std::cerr << "cagelab snapshot: " << m << "\n";
@@ -53,8 +77,8 @@ int run_snapshot(const SnapshotOptions& o) {
   int width = 0, height = 0;
   if (!parse_size(o.size, width, height)) return fail("--size: '" + o.size + "' is not WxH (e.g. 1280x960)");
   CoordKind kind = CoordKind::MeanValue;
-  if (!parse_coord_kind(o.coords, kind))
-    return fail("--coords: '" + o.coords + "' (expected mvc, green, harmonic or none)");
+  const Status parsed = parse_coords_option(o.bind.coords, kind, true);
+  if (!parsed) return fail(parsed.message);
   render::Shading shading = render::Shading::Smooth;
   if (o.shading == "none") shading = render::Shading::None;
   else if (o.shading == "flat")
@@ -66,23 +90,13 @@ int run_snapshot(const SnapshotOptions& o) {
   AppState s;
   s.ui.auto_bind = false;
   s.document.coords = kind;
-  s.ui.harmonic_grid = o.grid;
   auto character = std::make_shared<Mesh>();
   auto cage = std::make_shared<Mesh>();
-  const Status st = load_scene(o.scene, *character, *cage);
+  const Status st = read_scene_input(o.scene, *character, *cage);
   if (!st) return fail(st.message);
-  const std::string mesh_name = o.scene.fbx.empty() ? o.scene.mesh : o.scene.fbx + "#Character";
-  const std::string cage_name = o.scene.fbx.empty() ? o.scene.cage : o.scene.fbx + "#Cage";
-  if (!apply(s, ReplaceScene{character, mesh_name, cage, cage_name})) return fail("empty character or cage");
-  if (kind != CoordKind::None) {
-    if (!o.weights.empty()) {
-      if (!load_weights(s, o.weights)) return 1;
-    } else {
-      start_compute_weights(s, {kind});
-      wait_for_weights(s);
-    }
-    if (!s.scene.binding) return fail("could not bind the character to the cage");
-  }
+  if (!apply(s, ReplaceScene{character, o.scene.character_name(), cage, o.scene.cage_name()}))
+    return fail("empty character or cage");
+  if (!bind_document(s, o.bind, kind, o.scene.cage_name())) return 1;
   if (!o.pose.empty() && !load_pose(s, o.pose)) return 1;
   std::vector<int> handles;
   if (!o.show_weights.empty()) {
@@ -92,7 +106,7 @@ int run_snapshot(const SnapshotOptions& o) {
       if (k >= s.cage_vertex_count())
         return fail("--show-weights: handle " + std::to_string(k) + " out of range (the cage has " +
                     std::to_string(s.cage_vertex_count()) + " vertices)");
-    if (kind == CoordKind::None) return fail("--show-weights needs coordinates (--coords mvc or green)");
+    if (kind == CoordKind::None) return fail("--show-weights needs coordinates (--coords " + coord_tokens() + ")");
     select_handles(s, handles, SelectOp::Replace);
   }
   s.ui.canvas_width = width;
@@ -101,15 +115,15 @@ int run_snapshot(const SnapshotOptions& o) {
   render::Camera& cam = s.view.camera;
   cam.rotation = render::default_camera_rotation();
   const Eigen::MatrixXd& V = character_vertices(s);
-  const Eigen::RowVector3d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
+  const BoundingBox character_box = bounding_box(V);
+  const Eigen::RowVector3d &lo = character_box.min, &hi = character_box.max;
   cam.frame({lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, double(width) / height);
   if (!o.camera.empty() && !load_camera(s, o.camera)) return 1;
   {
-    Eigen::RowVector3d a = lo.cwiseMin(s.document.cage_pose.colwise().minCoeff());
-    Eigen::RowVector3d b = hi.cwiseMax(s.document.cage_pose.colwise().maxCoeff());
-    const Eigen::RowVector3d c = 0.5 * (a + b);
+    const BoundingBox scene_box = bounding_box(V, s.document.cage_pose);
+    const Eigen::RowVector3d c = scene_box.centre();
     cam.scene_centre = {c[0], c[1], c[2]};
-    cam.scene_radius = 0.5 * (b - a).norm();
+    cam.scene_radius = 0.5 * scene_box.diagonal();
   }
 
   render::RenderOptions& r = s.view.render;
@@ -145,6 +159,26 @@ int run_snapshot(const SnapshotOptions& o) {
   if (!w) return fail(w.message);
   std::cout << o.output << ": " << width << "x" << height << "\n";
   return 0;
+}
+
+void add_snapshot_command(CLI::App& cli, CommandRunner& run) {
+  auto snap = std::make_shared<SnapshotOptions>();
+  CLI::App* s = cli.add_subcommand("snapshot", "Render a posed character to a PNG, offscreen");
+  add_scene_options(s, snap->scene);
+  s->add_option("--pose", snap->pose, "Posed cage (same vertex count as the cage)");
+  BindOptionsSpec spec;
+  spec.allow_none = true;
+  add_bind_options(s, snap->bind, spec);
+  s->add_option("--camera", snap->camera, "Camera file (JSON); default: frame the character");
+  s->add_option("--show-weights", snap->show_weights, "Weight view of these handles' summed weights, e.g. 3,7,12");
+  s->add_option("--size", snap->size, "Image size WxH (default 1280x960)");
+  s->add_option("--shading", snap->shading, "none, flat or smooth (default)");
+  s->add_flag("--transparent", snap->transparent, "Transparent background");
+  s->add_flag("--wireframe", snap->wireframe, "Draw the character's edges");
+  s->add_flag("--hide-cage", snap->hide_cage, "Leave the cage and its handles out");
+  s->add_flag("--normalise", snap->normalise, "Scale the weight view to its maximum");
+  s->add_option("-o,--output", snap->output, "Output PNG")->required();
+  s->callback([&run, snap] { run = [snap] { return run_snapshot(*snap); }; });
 }
 
 }  // namespace cagelab::app

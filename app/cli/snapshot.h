@@ -4,16 +4,14 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 
 namespace cagelab::app {
 
 struct SnapshotOptions {
   SceneInput scene;
+  BindInput bind;              ///< --coords (a type of the table or none), --weights, --grid, --threads
   std::string pose;            ///< posed cage file (same vertex count as the cage)
-  std::string coords = "mvc";  ///< mvc | green | harmonic | none
-  int grid = 64;               ///< harmonic coordinates' grid (cells on the longest side)
-  std::string weights;         ///< weights file instead of computing
   std::string camera;          ///< camera JSON
   std::string show_weights;    ///< "i,j,k": weight view of the summed weights of these handles
   std::string size = "1280x960";
@@ -24,6 +22,13 @@ struct SnapshotOptions {
   bool hide_cage = false;
   bool normalise = false;  ///< weight view scaled to its maximum
 };
+
+struct AppState;
+
+/// Binds the document's character to its cage for a command that renders through the document
+/// (snapshot, render): from `in.weights` or by computing `kind` (nothing for None), through
+/// bind_for_command. Prints the failure or the warnings; false on failure.
+bool bind_document(AppState& s, const BindInput& in, CoordKind kind, const std::string& cage_name);
 
 /// Runs the snapshot; the process exit code (0 written, 1 bad input, kExitNoDisplay no OpenGL).
 int run_snapshot(const SnapshotOptions& options);

@@ -1,9 +1,9 @@
-// `cagelab` (the viewer on the default scene), `cagelab view`, `cagelab snapshot`.
+// `cagelab` (the viewer on the default scene) and `cagelab view`.
 #include <iostream>
 #include <memory>
 
 #include "app/cli/cli.h"
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 #include "app/cli/snapshot.h"
 #include "app/viewer/viewer.h"
 
@@ -14,9 +14,7 @@ namespace {
 struct ViewerCli {
   SceneInput scene;
   std::string session;  ///< a .cagelab file instead of the scene options
-  std::string coords = "mvc";
-  int grid = 64;  ///< harmonic coordinates' grid
-  std::string weights;
+  BindInput bind;
   std::string camera;
   std::string pose;
   std::string size = "1600x1000";
@@ -62,11 +60,12 @@ int start_viewer(const ViewerCli& o, bool default_scene) {
     v.character_path = o.scene.mesh;
     v.cage_path = o.scene.cage;
   }
-  if (!parse_coord_kind(o.coords, v.coords)) {
-    std::cerr << "cagelab: --coords: '" << o.coords << "' (expected mvc, green, harmonic or none)\n";
+  const Status coords = parse_coords_option(o.bind.coords, v.coords, true);
+  if (!coords) {
+    std::cerr << "cagelab: " << coords.message << "\n";
     return 2;
   }
-  v.harmonic_grid = o.grid;
+  v.harmonic_grid = o.bind.params.grid();
   if (!parse_size(o.size, v.width, v.height)) {
     std::cerr << "cagelab: --window-size: '" << o.size << "' is not WxH\n";
     return 2;
@@ -75,7 +74,7 @@ int start_viewer(const ViewerCli& o, bool default_scene) {
     std::cerr << "cagelab: --screenshot needs --quit-after-frames N\n";
     return 2;
   }
-  v.weights_path = o.weights;
+  v.weights_path = o.bind.weights;
   v.camera_path = o.camera;
   v.pose_path = o.pose;
   v.quit_after_frames = o.quit_after_frames;
@@ -100,33 +99,15 @@ void add_viewer_commands(CLI::App& cli, CommandRunner& run) {
   CLI::App* v = cli.add_subcommand("view", "Open the viewer on a session, or on a character and its cage");
   v->add_option("session", view->session, "A session file (.cagelab) saved by the viewer");
   add_scene_options(v, view->scene);
-  v->add_option("--coords", view->coords, "Coordinates to bind with: mvc (default), green, harmonic or none");
-  v->add_option("--grid", view->grid, "Cells on the longest side of the harmonic coordinates' grid (32-128, default 64)")
-      ->check(CLI::Range(32, 128));
-  v->add_option("--weights", view->weights, "Weights file to use instead of computing them");
+  BindOptionsSpec spec;
+  spec.allow_none = true;
+  spec.threads = false;
+  add_bind_options(v, view->bind, spec);
   v->add_option("--camera", view->camera, "Camera file (JSON) to start from");
   v->add_option("--pose", view->pose, "Posed cage (same vertex count as the cage) to start from");
   add_window_options(v, *view);
   v->callback([&run, view] { run = [view] { return start_viewer(*view, false); }; });
 
-  auto snap = std::make_shared<SnapshotOptions>();
-  CLI::App* s = cli.add_subcommand("snapshot", "Render a posed character to a PNG, offscreen");
-  add_scene_options(s, snap->scene);
-  s->add_option("--pose", snap->pose, "Posed cage (same vertex count as the cage)");
-  s->add_option("--coords", snap->coords, "mvc (default), green, harmonic or none");
-  s->add_option("--grid", snap->grid, "Cells on the longest side of the harmonic coordinates' grid (32-128, default 64)")
-      ->check(CLI::Range(32, 128));
-  s->add_option("--weights", snap->weights, "Weights file to use instead of computing them");
-  s->add_option("--camera", snap->camera, "Camera file (JSON); default: frame the character");
-  s->add_option("--show-weights", snap->show_weights, "Weight view of these handles' summed weights, e.g. 3,7,12");
-  s->add_option("--size", snap->size, "Image size WxH (default 1280x960)");
-  s->add_option("--shading", snap->shading, "none, flat or smooth (default)");
-  s->add_flag("--transparent", snap->transparent, "Transparent background");
-  s->add_flag("--wireframe", snap->wireframe, "Draw the character's edges");
-  s->add_flag("--hide-cage", snap->hide_cage, "Leave the cage and its handles out");
-  s->add_flag("--normalise", snap->normalise, "Scale the weight view to its maximum");
-  s->add_option("-o,--output", snap->output, "Output PNG")->required();
-  s->callback([&run, snap] { run = [snap] { return run_snapshot(*snap); }; });
 }
 
 }  // namespace cagelab::app

@@ -265,7 +265,7 @@ SessionData read_session(const json& j, const std::string& folder, bool check_fi
     d.cage_path = file_path(member(j, "", "cage"), "\"cage\"", folder, check_files);
   }
   const std::string& coords = text(member(j, "", "coords"), "\"coords\"");
-  if (!parse_coord_kind(coords, d.coords)) fail("\"coords\"", "'" + coords + "' is not none, mvc, green or harmonic");
+  if (!parse_coord_kind(coords, d.coords)) fail("\"coords\"", "'" + coords + "' is not none, " + coord_tokens());
 
   const long count = integer_in(member(j, "", "cage_vertex_count"), "\"cage_vertex_count\"", 4, 1L << 26);
   d.cage_pose = pose_rows(member(j, "", "pose"), "\"pose\"", count);

@@ -7,7 +7,7 @@
 //     "cagelab_session": 1,
 //     "character": "walk.obj",            // or "scene": {"path": "walk.fbx", "character": -1, "cage": -1}
 //     "cage": "walk_cage.obj",            //   (-1 = the node named Character / Cage, else the entry number)
-//     "coords": "mvc",                    // none, mvc, green, harmonic
+//     "coords": "mvc",                    // none or a token of the table (coord_types.h)
 //     "cage_vertex_count": 8,
 //     "pose": [[x, y, z], ...],           // #C rows, full precision
 //     "animation": {"interpolation": "linear", "time": 0.5, "keyframes": [{"time": 0, "pose": [[...]]}]},
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "cagelab/coord_kind.h"
+#include "cagelab/coord_types.h"
 #include "cagelab/keyframe_track.h"
 #include "cagelab/status.h"
 #include "render/render_options.h"

@@ -51,24 +51,35 @@ void draw_cage_panel(AppState& s) {
 
   ImGui::Separator();
   ImGui::TextUnformatted("Coordinates");
-  const CoordKind kinds[] = {CoordKind::None, CoordKind::MeanValue, CoordKind::Green, CoordKind::Harmonic};
+  std::vector<CoordKind> kinds = {CoordKind::None};
+  for (const CoordType& t : coord_types()) kinds.push_back(t.kind);
   for (CoordKind k : kinds) {
     const bool ready = k == CoordKind::None || cached_binding(s, k) != nullptr;
     std::string label = coord_kind_label(k);
     if (k != CoordKind::None) label += ready ? "  (ready)" : "  (not computed)";
     if (ImGui::RadioButton(label.c_str(), s.document.coords == k)) apply(s, SetCoords{k});
-    if (ready && k != CoordKind::None && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", binding_origin(s, k).c_str());
+    if (ImGui::IsItemHovered()) {
+      if (ready && k != CoordKind::None)
+        ImGui::SetTooltip("%s", binding_origin(s, k).c_str());
+      else if (const CoordType* t = find_coord_type(k))
+        ImGui::SetTooltip("%s", t->reference);
+    }
   }
-  // Harmonic coordinates are solved on a grid: a finer one is more exact and slower.
-  int grid = s.ui.harmonic_grid;
-  ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8.0f);
-  ImGui::BeginDisabled(s.ui.worker.busy());
-  if (ImGui::SliderInt("Harmonic grid", &grid, 32, 128, "%d cells") && grid != s.ui.harmonic_grid) {
-    set_harmonic_grid(s, grid);
+  // The parameters of the types that take them (a finer grid is more exact and slower).
+  for (const CoordParam& p : coord_params()) {
+    std::string label = p.label;
+    for (const CoordType& t : coord_types())
+      if (t.takes(p.id)) label = std::string(t.label) + " " + p.key;
+    int value = static_cast<int>(s.ui.harmonic_grid);
+    ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8.0f);
+    ImGui::BeginDisabled(s.ui.worker.busy());
+    if (ImGui::SliderInt(label.c_str(), &value, static_cast<int>(p.ui_min), static_cast<int>(p.ui_max), "%d cells") &&
+        value != s.ui.harmonic_grid)
+      set_harmonic_grid(s, value);
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("%s (%g-%g)", p.help, p.ui_min, p.ui_max);
   }
-  ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("Cells on the longest side of the grid harmonic coordinates are solved on (32-128)");
 
   const bool busy = s.ui.worker.busy();
   ImGui::BeginDisabled(busy || !s.has_character() || !s.has_cage());

@@ -40,19 +40,8 @@ bool WeightsWorker::start(BindJob job) {
         try {
           BindOptions options;
           options.threads = job.threads;
-          options.harmonic_grid = job.harmonic_grid;
-          if (kind == CoordKind::Harmonic) {
-            // bind() leaves harmonic coordinates out; they come as plain weights.
-            Eigen::MatrixXd W;
-            r.status = compute_harmonic(job.character->V, *job.cage, options.harmonic_grid, W, progress, job.threads);
-            if (r.status) {
-              const std::vector<std::string> warnings = r.status.warnings;
-              r.status = Binding::from_weights(*job.cage, kind, std::move(W), Eigen::MatrixXd(), *binding);
-              r.status.warnings = warnings;
-            }
-          } else {
-            r.status = compute_binding(*job.character, *job.cage, kind, *binding, progress, options);
-          }
+          options.params = job.params;
+          r.status = compute_binding(*job.character, *job.cage, kind, *binding, progress, options);
         } catch (const std::exception& e) {
           r.status = Status::error(std::string("binding failed: ") + e.what());
         }

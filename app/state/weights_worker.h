@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "cagelab/coord_kind.h"
+#include "cagelab/coord_types.h"
 #include "cagelab/mesh.h"
 #include "cagelab/status.h"
 
@@ -23,7 +23,7 @@ struct BindJob {
   std::shared_ptr<const Mesh> cage;
   std::vector<CoordKind> kinds;  ///< computed in this order
   int threads = 0;               ///< worker threads of bind(); 0 = all hardware threads
-  int harmonic_grid = 64;        ///< cells on the longest side of the harmonic coordinates' grid
+  CoordParams params;           ///< the parameters of the types that take them
 };
 
 struct BindResult {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "app/state/commands.h"
-#include "cagelab/binding.h"
+#include "cagelab/bind.h"
 #include "cagelab/io/read_mesh.h"
 #include "test_util.h"
 

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "app/io/scene_import.h"
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 #include "cagelab/io/read_obj.h"
 #include "test_util.h"
 
@@ -435,7 +435,7 @@ TEST_CASE("files assimp rejects fail with the file's name and change nothing", "
 
   SceneInput in;
   in.fbx = path;
-  s = load_scene(in, ch, cg);
+  s = read_scene_input(in, ch, cg);
   CHECK_FALSE(s.ok);
   CHECK(ch.V == ch0.V);
   SceneFile scene;
@@ -495,7 +495,7 @@ TEST_CASE("name rules: exact, any case, contains cage, largest other mesh, choic
     in.fbx = dir.file("d.glb");
     in.fbx_character = 0;
     in.fbx_cage = 1;
-    REQUIRE(load_scene(in, mc, mg).ok);
+    REQUIRE(read_scene_input(in, mc, mg).ok);
     CHECK((mg.V - cage.V).cwiseAbs().maxCoeff() <= 1e-6);
   }
   SECTION("two nodes containing cage are ambiguous") {

@@ -31,6 +31,12 @@ for coords in mvc green; do
   [ "$(grep -cE "^  $coords +bind .*ns/pair/thread" <<<"$quick")" -ge 2 ] || { echo "FAIL: --quick $coords lines"; exit 1; }
 done
 
+# Every type of the table is timed at least once.
+for coords in $("$1" coords --tokens); do
+  [ "$(grep -cE "^  $coords +bind (first|failed)" <<<"$quick")" -ge 1 ] || { echo "FAIL: --quick has no $coords line"; exit 1; }
+  ! grep -qE "^  $coords +bind failed" <<<"$quick" || { echo "FAIL: --quick: $coords failed"; exit 1; }
+done
+
 grep -qE "^  20000 x 100 weights \([0-9]+ MB of text\): write .* read .*per number\)$" <<<"$quick" ||
   { echo "FAIL: --quick weights file line (or the file did not read back the same)"; exit 1; }
 grep -q "outside-the-cage check" <<<"$quick" || { echo "FAIL: --quick cage check line"; exit 1; }

@@ -19,7 +19,7 @@ check() {  # check DESCRIPTION COMMAND...
 }
 
 scene=(--mesh "$data/character.obj" --cage "$data/cage.obj")
-header="coords,bind_seconds,weight_bytes,min_weight,negative_share,locality_support_share,locality_falloff_radius,locality_falloff_mean_distance,smoothness_dirichlet,rest_error,pose_max_diff,pose_rms_diff"
+header="coords,bind_seconds,weight_bytes,min_weight,negative_share,locality_support_share,locality_falloff_radius,locality_falloff_mean_distance,smoothness_dirichlet,rest_error,pose_max_diff,pose_rms_diff,non_negative,linear_precision,interpolating"
 
 # ---- CSV with a pose ----
 if ! "$exe" compare "${scene[@]}" --coords mvc,green,harmonic --grid 24 --threads 2 --pose "$data/pose.obj" --csv \

@@ -1,5 +1,5 @@
 // bind(), Binding (deform, from_weights) and PosedCharacter (set_pose, move_handles).
-#include "cagelab/binding.h"
+#include "cagelab/bind.h"
 
 #include <atomic>
 #include <catch2/catch.hpp>

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cagelab/binding.h"
+#include "cagelab/bind.h"
 #include "cagelab/io/read_mesh.h"
 #include "core/cage_fixtures.h"
 #include "test_util.h"

@@ -41,7 +41,7 @@ Eigen::MatrixXd random_weights(unsigned seed, long rows, long cols) {
   return W;
 }
 
-WeightsFile sentinel() {
+WeightsFile weights_sentinel() {
   WeightsFile w;
   w.kind = CoordKind::Harmonic;
   w.W = Eigen::MatrixXd::Constant(2, 2, 9.0);
@@ -50,7 +50,7 @@ WeightsFile sentinel() {
 }
 
 bool is_sentinel(const WeightsFile& w) {
-  const WeightsFile s = sentinel();
+  const WeightsFile s = weights_sentinel();
   return w.kind == s.kind && w.W == s.W && w.Psi == s.Psi;
 }
 
@@ -150,14 +150,14 @@ TEST_CASE("weights: wrong shapes and values fail with file:line and change nothi
   };
   for (const Case& c : cases) {
     INFO(c.text);
-    WeightsFile w = sentinel();
+    WeightsFile w = weights_sentinel();
     std::istringstream in(c.text);
     Status s = cagelab::read_weights(in, "w.txt", 4, 4, 5, w);
     CHECK_FALSE(s.ok);
     CHECK_THAT(s.message, Catch::Contains(c.expect));
     CHECK(is_sentinel(w));
   }
-  WeightsFile w = sentinel();
+  WeightsFile w = weights_sentinel();
   Status s = cagelab::read_weights("/nonexistent/w.txt", 4, 4, 5, w);
   CHECK_THAT(s.message, Catch::Contains("/nonexistent/w.txt: no such file"));
   s = cagelab::read_weights(cagelab_test::test_data(""), 4, 4, 5, w);

@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   cagelab::WeightsFile w;
   const cagelab::Status s =
-      cagelab::read_weights(in, "fuzz.txt", kVertices, kCageVertices, kCageFaces, w, cagelab::CoordKind::MeanValue, 1);
+      cagelab::read_weights(in, "fuzz.txt", kVertices, kCageVertices, kCageFaces, w, cagelab::CoordKind::None, 1);
   if (!s) {
     if (w.W.size() != 0 || w.Psi.size() != 0 || w.kind != cagelab::CoordKind::None) std::abort();
     return 0;

@@ -2,7 +2,7 @@
 /// Binding a character to a cage: the weight matrices of one coordinate kind, and deformation.
 ///
 ///   Binding b;
-///   Status s = bind(character, cage, CoordKind::MeanValue, b, progress);
+///   Status s = bind(character, cage, CoordKind::MeanValue, b, progress);   // bind.h
 ///   Eigen::MatrixXd V_posed = b.deform(C_posed);          // one-shot, double precision
 ///
 ///   PosedCharacter pose(b);                               // the viewer's fast path
@@ -10,7 +10,7 @@
 ///   pose.move_handles({3, 7}, C_posed);                    // O(#V × moved) update while dragging
 ///   const Eigen::MatrixXd& V_now = pose.vertices();
 ///
-/// Mean value (Ju, Schaefer, Warren 2005): V' = W · C'.
+/// Types without face terms (mean value, harmonic): V' = W · C'.
 /// Green (Lipman, Levin, Cohen-Or 2008): V' = Phi · C' + Psi · (s ⊙ N'), with N' the posed cage's unit
 /// face normals and s the per-face stretch factor (rest area in the denominator).
 #include <Eigen/Core>
@@ -19,9 +19,8 @@
 #include <vector>
 
 #include "aligned_storage.h"
-#include "coord_kind.h"
+#include "coord_types.h"
 #include "coords/green.h"
-#include "coords/mean_value.h"
 #include "coords/parallel_blocks.h"
 #include "mesh.h"
 #include "progress.h"
@@ -30,8 +29,8 @@
 namespace cagelab {
 
 struct BindOptions {
-  int threads = 0;         ///< worker threads; 0 = all hardware threads
-  int harmonic_grid = 64;  ///< cells on the longest side of the harmonic grid (32–128)
+  int threads = 0;      ///< worker threads; 0 = all hardware threads
+  CoordParams params;  ///< the parameters of the types that take them (coord_types.h)
 };
 
 namespace binding_detail {
@@ -114,7 +113,7 @@ class Binding {
   const Eigen::MatrixXi& cage_faces() const { return CF_; }                ///< #CF×3
   /// #V×#C weights (Phi for Green), column-major: column j is handle j's weight field.
   const Eigen::MatrixXd& W() const { return W_; }
-  /// #V×#CF face weights (Green only; 0×0 otherwise).
+  /// #V×#CF face weights (types with face terms; 0×0 otherwise).
   const Eigen::MatrixXd& Psi() const { return Psi_; }
 
   /// Deformed character (#V×3) for a posed cage (#C×3, same faces), in double precision, on all
@@ -129,15 +128,15 @@ class Binding {
     linear_terms(C_posed, cols, coef);
     threads = resolve_thread_count(threads);
     binding_detail::accumulate(W_.data(), vertex_count(), cols, coef, V, false, threads);
-    if (kind_ == CoordKind::Green) {
+    if (has_face_terms(kind_)) {
       face_terms(C_posed, cols, coef);
       binding_detail::accumulate(Psi_.data(), vertex_count(), cols, coef, V, true, threads);
     }
     return V;
   }
 
-  /// A binding from weights read from a file (see weights_io.h). W is #V×#C; Psi is #V×#CF for Green,
-  /// empty otherwise. Fails when the shapes do not match the cage.
+  /// A binding from weights read from a file (see weights_io.h). W is #V×#C; Psi is #V×#CF for types
+  /// with face terms, empty otherwise. Fails when the shapes do not match the cage.
   static Status from_weights(const Mesh& cage, CoordKind kind, Eigen::MatrixXd W, Eigen::MatrixXd Psi,
                              Binding& out) {
     if (kind == CoordKind::None) return Status::error("weights: no coordinate kind given");
@@ -146,9 +145,10 @@ class Binding {
     if (W.cols() != cage.V.rows())
       return Status::error("weights: " + std::to_string(W.cols()) + " columns for a cage of " +
                            std::to_string(cage.V.rows()) + " vertices");
-    if (kind == CoordKind::Green) {
+    if (has_face_terms(kind)) {
       if (Psi.rows() != W.rows() || Psi.cols() != cage.F.rows())
-        return Status::error("weights: Green coordinates need " + std::to_string(cage.F.rows()) +
+        return Status::error(std::string("weights: ") + coord_kind_label(kind) + " coordinates need " +
+                             std::to_string(cage.F.rows()) +
                              " face columns per row (one per cage face), got " + std::to_string(Psi.rows()) + "×" +
                              std::to_string(Psi.cols()));
     } else if (Psi.size() != 0) {
@@ -160,7 +160,7 @@ class Binding {
     b.C_ = cage.V;
     b.CF_ = cage.F;
     b.W_ = std::move(W);
-    b.Psi_ = kind == CoordKind::Green ? std::move(Psi) : Eigen::MatrixXd();
+    b.Psi_ = has_face_terms(kind) ? std::move(Psi) : Eigen::MatrixXd();
     out = std::move(b);
     return Status::success();
   }
@@ -174,7 +174,7 @@ class Binding {
       for (int d = 0; d < 3; ++d) coef[static_cast<size_t>(3 * j + d)] = C_posed(j, d);
     }
   }
-  /// Columns and coefficients of the face part of a Green deformation: Psi · (s ⊙ N').
+  /// Columns and coefficients of the face part of a deformation: Psi · (s ⊙ N') (Green's face terms).
   void face_terms(const Eigen::MatrixXd& C_posed, std::vector<long>& cols, std::vector<double>& coef) const {
     const Eigen::MatrixXd S = green_face_terms(C_, C_posed, CF_);
     cols.resize(static_cast<size_t>(cage_face_count()));
@@ -195,67 +195,6 @@ class Binding {
   Eigen::MatrixXd Psi_;
 };
 
-namespace binding_detail {
-
-inline Status check_bind_input(const Mesh& character, const Mesh& cage) {
-  if (character.V.rows() == 0 || character.V.cols() != 3) return Status::error("bind: the character has no vertices");
-  if (cage.V.rows() == 0 || cage.V.cols() != 3 || cage.F.rows() == 0 || cage.F.cols() != 3)
-    return Status::error("bind: the cage has no triangles");
-  if (!character.V.allFinite()) return Status::error("bind: the character has non-finite coordinates");
-  if (!cage.V.allFinite()) return Status::error("bind: the cage has non-finite coordinates");
-  for (Eigen::Index f = 0; f < cage.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      if (cage.F(f, k) < 0 || cage.F(f, k) >= cage.V.rows())
-        return Status::error("bind: cage face " + std::to_string(f) + " uses vertex " + std::to_string(cage.F(f, k)) +
-                             " (the cage has " + std::to_string(cage.V.rows()) + ")");
-  if (!(bbox_diagonal(cage.V) > 0)) return Status::error("bind: the cage is a single point");
-  return Status::success();
-}
-
-/// Signed volume enclosed by a triangle mesh (positive when its faces point outward).
-inline double signed_volume(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  double v = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    v += a.dot(b.cross(c));
-  }
-  return v / 6.0;
-}
-
-}  // namespace binding_detail
-
-/// Computes the coordinates of every character vertex (#V) with respect to the closed triangle cage
-/// (#C vertices, #CF faces) on `options.threads` threads. Fails (leaving `out` untouched) on an empty or
-/// non-finite input, or when cancelled through `progress`.
-inline Status bind(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress = {},
-                   const BindOptions& options = {}) {
-  Status s = binding_detail::check_bind_input(character, cage);
-  if (!s) return s;
-  Binding b;
-  b.kind_ = kind;
-  b.C_ = cage.V;
-  b.CF_ = cage.F;
-  switch (kind) {
-    case CoordKind::MeanValue:
-      s = mean_value_coordinates(character.V, cage.V, cage.F, b.W_, progress, options.threads);
-      break;
-    case CoordKind::Green:
-      // Green coordinates integrate against the outward normals: an inward cage would negate every φ.
-      if (binding_detail::signed_volume(cage.V, cage.F) < 0)
-        return Status::error("bind: the cage's faces point inward (negative enclosed volume); Green coordinates "
-                             "need an outward-oriented cage: flip it first");
-      s = green_coordinates(character.V, cage.V, cage.F, b.W_, b.Psi_, progress, options.threads);
-      break;
-    case CoordKind::Harmonic:
-      return Status::error("bind: harmonic coordinates are not available in this build");
-    default:
-      return Status::error("bind: no coordinate kind chosen");
-  }
-  if (!s) return s;
-  out = std::move(b);
-  return s;
-}
-
 /// The current pose of a bound character, updated incrementally while handles are dragged.
 ///
 /// Keeps float copies of the weights (memory traffic is what limits both updates) twice: in tiles of
@@ -273,7 +212,7 @@ class PosedCharacter {
       : kind_(binding.kind()), threads_(std::max(1, threads)), rest_(binding.rest_cage()), CF_(binding.cage_faces()) {
     nv_ = binding.vertex_count();
     nc_ = binding.cage_vertex_count();
-    ncols_ = nc_ + (kind_ == CoordKind::Green ? binding.cage_face_count() : 0);
+    ncols_ = nc_ + (has_face_terms(kind_) ? binding.cage_face_count() : 0);
     ntiles_ = (nv_ + kTile - 1) / kTile;
     resize_uninitialized_huge(tiles_, ntiles_ * kTile * ncols_, 1);
     resize_uninitialized_huge(cols_, nv_, ncols_);
@@ -309,7 +248,7 @@ class PosedCharacter {
     std::vector<double> coef(static_cast<size_t>(3 * ncols_));
     for (long j = 0; j < nc_; ++j)
       for (int d = 0; d < 3; ++d) coef[static_cast<size_t>(3 * j + d)] = C_(j, d);
-    if (kind_ == CoordKind::Green) {
+    if (has_face_terms(kind_)) {
       SN_ = green_face_terms(rest_, C_, CF_);
       for (long f = 0; f < SN_.rows(); ++f)
         for (int d = 0; d < 3; ++d) coef[static_cast<size_t>(3 * (nc_ + f) + d)] = SN_(f, d);
@@ -333,7 +272,7 @@ class PosedCharacter {
       C_.row(j) = C_posed.row(j);
       cols.push_back(j);
       for (int d = 0; d < 3; ++d) coef.push_back(delta[d]);
-      if (kind_ == CoordKind::Green)
+      if (has_face_terms(kind_))
         for (long f : faces_of_[static_cast<size_t>(j)])
           if (std::find(faces.begin(), faces.end(), f) == faces.end()) faces.push_back(f);
     }

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "closest_point.h"
 #include "mesh.h"
 
 namespace cagelab {
@@ -242,31 +243,11 @@ inline double fast_atan2(double y, double x) {
 
 namespace cage_detail {
 
-/// Squared distance from p to triangle (a, b, c) (closest point by Voronoi regions, Ericson 2005).
+/// Squared distance from p to triangle (a, b, c).
 inline double point_triangle_distance2(const Eigen::RowVector3d& p, const Eigen::RowVector3d& a,
                                        const Eigen::RowVector3d& b, const Eigen::RowVector3d& c) {
-  const Eigen::RowVector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
-  const Eigen::RowVector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (ap - (d1 / (d1 - d3)) * ab).squaredNorm();
-  const Eigen::RowVector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (ap - (d2 / (d2 - d6)) * ac).squaredNorm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (bp - ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b)).squaredNorm();
-  const double den = va + vb + vc;
-  if (!(den > 0)) {  // degenerate triangle: nearest of its edges' end points and midpoints suffices here
-    return std::min({ap.squaredNorm(), bp.squaredNorm(), cp.squaredNorm()});
-  }
-  const double v = vb / den, w = vc / den;
-  return (ap - v * ab - w * ac).squaredNorm();
+  double bary[3];
+  return closest_point_on_triangle(p.transpose(), a.transpose(), b.transpose(), c.transpose(), bary);
 }
 
 }  // namespace cage_detail

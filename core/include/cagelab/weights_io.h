@@ -3,11 +3,11 @@
 ///
 /// Dense layout (the original CageLab's): one line per character vertex (mesh order), values
 /// separated by spaces (a trailing space is accepted), no header.
-///   - mean value / harmonic: #C values per line, one per cage vertex (W, #V×#C);
-///   - Green: #C φ values and then #CF ψ values per line (W = Phi #V×#C, Psi #V×#CF), so a saved Green
-///     binding reloads to the same deformation (the original tool dropped ψ).
-/// The reader tells the two apart by the column count and rejects any other shape with a clear
-/// `file:line:` message. Values are written at full precision (shortest text that reads back to the
+///   - types without face terms (mean value, harmonic): #C values per line, one per cage vertex (W, #V×#C);
+///   - types with face terms (Green): #C φ values and then #CF ψ values per line (W = Phi #V×#C, Psi
+///     #V×#CF), so a saved binding reloads to the same deformation (the original tool dropped ψ).
+/// The reader tells the two apart by the column count (coord_types.h says which types have face terms)
+/// and rejects any other shape with a clear `file:line:` message. Values are written at full precision (shortest text that reads back to the
 /// same double), so write → read is bit for bit.
 ///
 /// Sparse layout (../data/arm/arm_cage_cageWeights.txt): one `cage_vertex mesh_vertex weight` triple
@@ -29,7 +29,7 @@
 #include <thread>
 #include <vector>
 
-#include "coord_kind.h"
+#include "coord_types.h"
 #include "io/atomic_write.h"
 #include "io/text_parse.h"
 #include "status.h"
@@ -37,13 +37,42 @@
 namespace cagelab {
 
 struct WeightsFile {
-  /// MeanValue (or the kind the caller asked for) for #C columns, Green for #C+#CF columns.
+  /// The kind the caller asked for, or the table's first type of the file's shape (mean value for #C
+  /// columns, Green for #C+#CF columns).
   CoordKind kind = CoordKind::None;
   Eigen::MatrixXd W;    ///< #V×#C (Phi for Green)
   Eigen::MatrixXd Psi;  ///< #V×#CF for Green; 0×0 otherwise
 };
 
+/// The coordinate type of a weights file with (`face_terms`) or without face columns: `hint` when it
+/// is of that shape, the first such type of the table when `hint` is None. Fails naming the file when
+/// the hint's shape differs from the file's.
+inline Status weights_file_kind(bool face_terms, CoordKind hint, const std::string& name, CoordKind& out) {
+  if (hint != CoordKind::None) {
+    if (has_face_terms(hint) != face_terms)
+      return Status::error(name + ": " + (face_terms ? "the file has face columns (psi), which " : "the file has no "
+                           "face columns (psi), which ") + coord_kind_label(hint) + " coordinates " +
+                           (face_terms ? "do not have" : "need"));
+    out = hint;
+    return Status::success();
+  }
+  for (const CoordType& t : coord_types())
+    if (t.face_terms == face_terms) {
+      out = t.kind;
+      return Status::success();
+    }
+  return Status::error(name + ": no coordinate type has this layout");
+}
+
 namespace io_detail {
+
+/// The labels of the types with face terms, for messages: "Green" (or "Green / ...").
+inline std::string face_term_labels() {
+  std::string s;
+  for (const CoordType& t : coord_types())
+    if (t.face_terms) s += (s.empty() ? "" : " / ") + std::string(t.label);
+  return s;
+}
 
 /// A read-only view of a whole file: memory-mapped when possible (no copy of big weight files),
 /// otherwise read into memory.
@@ -307,7 +336,7 @@ inline Status parse_sparse_weights(std::string_view d, const std::vector<size_t>
 }
 
 inline Status parse_weights(std::string_view d, const std::string& name, long n_vertices, long n_cage_vertices,
-                            long n_cage_faces, WeightsFile& out, CoordKind vertex_only_kind, int threads) {
+                            long n_cage_faces, WeightsFile& out, CoordKind hint, int threads) {
   if (n_vertices <= 0 || n_cage_vertices <= 0)
     return Status::error(name + ": cannot read weights for an empty mesh or cage");
   if (n_cage_faces < 0) n_cage_faces = 0;
@@ -329,29 +358,36 @@ inline Status parse_weights(std::string_view d, const std::string& name, long n_
     }
     if (sparse) {
       Eigen::MatrixXd W;
-      Status s = parse_sparse_weights(d, starts, name, n_vertices, n_cage_vertices, W);
+      CoordKind kind = CoordKind::None;
+      Status s = weights_file_kind(false, hint, name, kind);
       if (!s) return s;
-      out.kind = vertex_only_kind;
+      s = parse_sparse_weights(d, starts, name, n_vertices, n_cage_vertices, W);
+      if (!s) return s;
+      out.kind = kind;
       out.W = std::move(W);
       out.Psi.resize(0, 0);
       return Status::success();
     }
     std::string expect = std::to_string(n_cage_vertices) + " (one per cage vertex)";
     if (n_cage_faces > 0)
-      expect += " or " + std::to_string(green_cols) + " (Green: " + std::to_string(n_cage_vertices) + " phi + " +
+      expect += " or " + std::to_string(green_cols) + " (" + face_term_labels() + ": " + std::to_string(n_cage_vertices) +
+                " phi + " +
                 std::to_string(n_cage_faces) + " psi)";
     return Status::error_at(name, 1, std::to_string(cols) + " values per line, expected " + expect);
   }
   if (nlines != n_vertices)
     return Status::error(name + ": " + std::to_string(nlines) + " lines, expected " + std::to_string(n_vertices) +
                          " (one per character vertex)");
+  CoordKind kind = CoordKind::None;
+  Status k = weights_file_kind(dense_green, hint, name, kind);
+  if (!k) return k;
   const long npsi = dense_green ? n_cage_faces : 0;
   Eigen::MatrixXd W(n_vertices, n_cage_vertices), Psi(dense_green ? n_vertices : 0, npsi);
   advise_huge_pages(W.data(), sizeof(double) * static_cast<size_t>(W.size()));
   advise_huge_pages(Psi.data(), sizeof(double) * static_cast<size_t>(Psi.size()));
   Status s = parse_dense_rows(d, starts, name, n_vertices, n_cage_vertices, npsi, W, Psi, threads);
   if (!s) return s;
-  out.kind = dense_green ? CoordKind::Green : vertex_only_kind;
+  out.kind = kind;
   out.W = std::move(W);
   out.Psi = std::move(Psi);
   return Status::success();
@@ -360,31 +396,29 @@ inline Status parse_weights(std::string_view d, const std::string& name, long n_
 }  // namespace io_detail
 
 /// Reads a weights file for a character of `n_vertices` vertices and a cage of `n_cage_vertices`
-/// vertices and `n_cage_faces` faces. #C columns give `vertex_only_kind` (mean value unless the caller
-/// knows the file holds harmonic weights), #C+#CF columns give Green; a three-column sparse file is
-/// read as described above. Fails with `file:line:` for any other shape, a wrong line count, NaN/inf
+/// vertices and `n_cage_faces` faces, of the type `hint` (None: the first type of the table with the
+/// file's shape, see weights_file_kind); a three-column sparse file is read as described above. Fails with `file:line:` for any other shape, a wrong line count, NaN/inf
 /// or garbage; `out` is then unchanged.
 inline Status read_weights(const std::string& path, long n_vertices, long n_cage_vertices, long n_cage_faces,
-                           WeightsFile& out, CoordKind vertex_only_kind = CoordKind::MeanValue, int threads = 0) {
+                           WeightsFile& out, CoordKind hint = CoordKind::None, int threads = 0) {
   io_detail::FileView f;
   Status s = f.open(path);
   if (!s) return s;
   WeightsFile tmp;
-  s = io_detail::parse_weights(f.view(), path, n_vertices, n_cage_vertices, n_cage_faces, tmp, vertex_only_kind,
-                               threads);
+  s = io_detail::parse_weights(f.view(), path, n_vertices, n_cage_vertices, n_cage_faces, tmp, hint, threads);
   if (s) out = std::move(tmp);
   return s;
 }
 
 /// The same from a stream; `name` prefixes every message.
 inline Status read_weights(std::istream& in, const std::string& name, long n_vertices, long n_cage_vertices,
-                           long n_cage_faces, WeightsFile& out, CoordKind vertex_only_kind = CoordKind::MeanValue,
+                           long n_cage_faces, WeightsFile& out, CoordKind hint = CoordKind::None,
                            int threads = 0) {
   std::string data;
   Status s = io_detail::read_stream_to_string(in, name, data);
   if (!s) return s;
   WeightsFile tmp;
-  s = io_detail::parse_weights(data, name, n_vertices, n_cage_vertices, n_cage_faces, tmp, vertex_only_kind, threads);
+  s = io_detail::parse_weights(data, name, n_vertices, n_cage_vertices, n_cage_faces, tmp, hint, threads);
   if (s) out = std::move(tmp);
   return s;
 }

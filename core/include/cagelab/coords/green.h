@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "../aligned_storage.h"
+#include "../closest_point.h"
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
@@ -106,28 +107,6 @@ struct GreenCage {
 };
 
 namespace green_detail {
-
-/// Closest point of triangle (a, b, c) to x (Ericson, Real-Time Collision Detection, 5.1.5).
-inline Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& x, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                           const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ax = x - a;
-  const double d1 = ab.dot(ax), d2 = ac.dot(ax);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bx = x - b;
-  const double d3 = ab.dot(bx), d4 = ac.dot(bx);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-  const Eigen::Vector3d cx = x - c;
-  const double d5 = ab.dot(cx), d6 = ac.dot(cx);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const double den = 1.0 / (va + vb + vc);
-  return a + ab * (vb * den) + ac * (vc * den);
-}
 
 /// ψ, the three φ contributions and the solid angle of face f at x (the kernel's formulas, frames
 /// included) in long double. Used for the rare faces whose edge line passes within 1e-4 (relative) of
@@ -391,7 +370,8 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     const bool inside = N.dot((b - foot).cross(c - foot)) >= 0 && N.dot((c - foot).cross(a - foot)) >= 0 &&
                         N.dot((a - foot).cross(b - foot)) >= 0;
     const bool prism = inside && hh >= -1e-12 * cage.scale;
-    const double dist = prism ? std::abs(hh) : (X - green_detail::closest_on_triangle(X, a, b, c)).norm();
+    double bary[3];
+    const double dist = prism ? std::abs(hh) : std::sqrt(closest_point_on_triangle(X, a, b, c, bary));
     if ((prism && !best_prism) || (prism == best_prism && dist < best_d)) best = f, best_d = dist, best_prism = prism;
   }
   if (best >= 0 && cage.two_area[best] > 0) add_frame(best, 1.0 - w);

@@ -25,8 +25,8 @@
 ///   1 only by the solver tolerance), so rows sum to 1 to rounding.
 /// - Linear reproduction W·C ≈ V to the grid's accuracy, first order in the cell size h: the boundary
 ///   values next to the unknowns come from cage points at most h/2 away (exact where grid nodes lie
-///   on the cage). Measured: below h/2 everywhere (largest within a cell of the cage, where the
-///   interpolation also uses closest-point values of outside nodes), about h/10 RMS deeper inside.
+///   on the cage); largest within a cell of the cage, where the interpolation also uses closest-point
+///   values of outside nodes.
 ///
 /// Vertices outside the cage, or in cells with no unknown corner (parts of the cage thinner than a
 /// cell), get the interpolated closest-point values; a warning in the returned Status counts them.
@@ -36,21 +36,20 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <functional>
 #include <limits>
-#include <mutex>
 #include <new>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "../cage_check.h"
+#include "../closest_point.h"
+#include "multigrid.h"
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
+#include "parallel_blocks.h"
 
 namespace cagelab {
 
@@ -61,296 +60,22 @@ constexpr int harmonic_grid_max = 256;
 namespace harmonic_detail {
 
 using Vec3 = Eigen::Vector3d;
-using SpMatR = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+using namespace multigrid;
 
-/// Closest point to p on segment [a, b]; t is the parameter (0 at a).
-inline double closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b, double& t) {
-  const Vec3 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).squaredNorm();
-}
-
-/// Squared distance from p to triangle (a, b, c) and the barycentric coordinates (u, v, w) of the
-/// closest point (u + v + w = 1, all in [0, 1]). Region tests as in Ericson, "Real-Time Collision
-/// Detection" §5.1.5; degenerate triangles fall back to their edges.
-inline double closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, double bary[3]) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  const double area2 = ab.cross(ac).squaredNorm();
-  const double scale = std::max(ab.squaredNorm(), ac.squaredNorm());
-  if (area2 > 1e-24 * scale * scale) {
-    auto set = [&](double u, double v, double w) {
-      bary[0] = u, bary[1] = v, bary[2] = w;
-      return (u * a + v * b + w * c - p).squaredNorm();
-    };
-    if (d1 <= 0 && d2 <= 0) return set(1, 0, 0);
-    const Vec3 bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) return set(0, 1, 0);
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0 && d1 - d3 > 0) {
-      const double v = d1 / (d1 - d3);
-      return set(1 - v, v, 0);
-    }
-    const Vec3 cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) return set(0, 0, 1);
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0 && d2 - d6 > 0) {
-      const double w = d2 / (d2 - d6);
-      return set(1 - w, 0, w);
-    }
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0 && (d4 - d3) + (d5 - d6) > 0) {
-      const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-      return set(0, 1 - w, w);
-    }
-    const double den = va + vb + vc;
-    if (den > 0) {
-      const double v = vb / den, w = vc / den;
-      return set(1 - v - w, v, w);
-    }
-  }
-  // Degenerate (or numerically ambiguous) triangle: the closest of its three edges.
-  double t, best = closest_on_segment(p, a, b, t);
-  bary[0] = 1 - t, bary[1] = t, bary[2] = 0;
-  double d = closest_on_segment(p, b, c, t);
-  if (d < best) best = d, bary[0] = 0, bary[1] = 1 - t, bary[2] = t;
-  d = closest_on_segment(p, c, a, t);
-  if (d < best) best = d, bary[0] = t, bary[1] = 0, bary[2] = 1 - t;
-  return best;
-}
-
-/// Runs body(i, worker, stop) for i in [0, count) on `threads` worker threads (worker in [0, threads)) while the
-/// calling thread reports progress (mapped to [f0, f1]) and honours cancellation. False when cancelled or when a worker
-/// failed (e.g. out of memory; `failed` is then set).
-inline bool run_parallel(long count, int threads, const Progress& progress, double f0, double f1,
-                         const std::function<void(long, int, const std::atomic<bool>&)>& body, bool& failed) {
-  failed = false;
-  if (!report(progress, f0)) return false;
-  if (count <= 0) return report(progress, f1);
-  std::atomic<long> next{0}, done{0};
-  std::atomic<bool> stop{false}, error{false};
-  std::mutex m;
-  std::condition_variable cv;
-  const int n = static_cast<int>(std::max<long>(1, std::min<long>(threads, count)));
-  std::vector<std::thread> pool;
-  pool.reserve(n);
-  for (int t = 0; t < n; ++t)
-    pool.emplace_back([&, t] {
-      try {
-        for (long i; !stop.load() && (i = next.fetch_add(1)) < count;) {
-          body(i, t, stop);
-          done.fetch_add(1);
-        }
-      } catch (...) {
-        error.store(true);
-        stop.store(true);
-      }
-      std::lock_guard<std::mutex> lock(m);
-      cv.notify_all();
-    });
-  bool cancelled = false;
-  {
-    std::unique_lock<std::mutex> lock(m);
-    while (done.load() < count && !stop.load()) {
-      cv.wait_for(lock, std::chrono::milliseconds(40));
-      lock.unlock();
-      if (!cancelled && !report(progress, f0 + (f1 - f0) * double(done.load()) / double(count))) {
-        cancelled = true;
-        stop.store(true);
-      }
-      lock.lock();
-    }
-  }
-  for (auto& th : pool) th.join();
-  failed = error.load();
-  return !cancelled && !failed && report(progress, f1);
-}
-
-/// A regular grid of nodes origin + h·(i, j, k), i < nx, j < ny, k < nz.
-struct Grid {
-  Vec3 origin = Vec3::Zero();
-  double h = 1;
-  int n[3] = {0, 0, 0};
-  long size() const { return long(n[0]) * n[1] * n[2]; }
-  long index(int i, int j, int k) const { return i + long(n[0]) * (j + long(n[1]) * k); }
-  void coords(long id, int& i, int& j, int& k) const {
-    i = int(id % n[0]);
-    j = int((id / n[0]) % n[1]);
-    k = int(id / (long(n[0]) * n[1]));
-  }
-  Vec3 position(int i, int j, int k) const { return origin + h * Vec3(i, j, k); }
-};
-
-/// One level of the multigrid hierarchy: the operator on this level's unknowns (grid nodes) and the
-/// trilinear prolongation from the next coarser level.
-struct MgLevel {
-  int n[3] = {0, 0, 0};      ///< grid dimensions of this level
-  std::vector<long> node;    ///< unknown → node index on this level's grid
-  SpMatR A;                  ///< #unknowns square, SPD (semi-definite on coarse levels at most)
-  Eigen::VectorXd inv_diag;  ///< 1 / diag(A)
-  SpMatR P, Pt;              ///< #unknowns × #coarse unknowns, and its transpose
-};
-
-/// Galerkin multigrid hierarchy; one symmetric V-cycle is the conjugate-gradient preconditioner.
-struct Multigrid {
-  std::vector<MgLevel> levels;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarse;
-  int sweeps = 2;  ///< Gauss-Seidel sweeps before and after each coarse correction
-};
-
-/// K right-hand sides solved together: every sparse matrix read then serves K values (one SIMD row).
-template <int K>
-using Block = Eigen::Matrix<double, Eigen::Dynamic, K, Eigen::RowMajor>;
-
-/// Scratch blocks of one solving thread, per level.
-template <int K>
-struct MgWork {
-  std::vector<Block<K>> x, b, r;
-  explicit MgWork(const Multigrid& mg) {
-    for (const auto& l : mg.levels) {
-      const Eigen::Index m = l.A.rows();
-      x.emplace_back(m, K), b.emplace_back(m, K), r.emplace_back(m, K);
-    }
-  }
-};
-
-template <int K>
-inline void gauss_seidel(const MgLevel& l, const Block<K>& b, Block<K>& x, bool forward) {
-  const Eigen::Index m = l.A.rows();
-  const int* outer = l.A.outerIndexPtr();
-  const int* inner = l.A.innerIndexPtr();
-  const double* val = l.A.valuePtr();
-  for (Eigen::Index s = 0; s < m; ++s) {
-    const Eigen::Index i = forward ? s : m - 1 - s;
-    Eigen::Matrix<double, 1, K> acc = b.row(i);
-    for (int k = outer[i]; k < outer[i + 1]; ++k)
-      if (inner[k] != i) acc -= val[k] * x.row(inner[k]);
-    x.row(i) = acc * l.inv_diag[i];
-  }
-}
-
-/// z = M⁻¹ r: one V-cycle from zero, forward Gauss-Seidel before and backward after each coarse
-/// correction, exact coarsest solve; hence a symmetric preconditioner.
-template <int K>
-inline void vcycle(const Multigrid& mg, const Block<K>& r, Block<K>& z, MgWork<K>& w) {
-  w.b[0] = r;
-  const size_t L = mg.levels.size();
-  for (size_t l = 0; l + 1 < L; ++l) {
-    const MgLevel& lv = mg.levels[l];
-    w.x[l].setZero();
-    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, w.b[l], w.x[l], true);
-    w.r[l].noalias() = w.b[l] - lv.A * w.x[l];
-    w.b[l + 1].noalias() = lv.Pt * w.r[l];
-  }
-  w.x[L - 1] = mg.coarse.solve(w.b[L - 1]);
-  for (size_t l = L - 1; l-- > 0;) {
-    const MgLevel& lv = mg.levels[l];
-    w.x[l].noalias() += lv.P * w.x[l + 1];
-    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, w.b[l], w.x[l], false);
-  }
-  z = w.x[0];
-}
-
-/// Preconditioned conjugate gradients on A X = B, column by column (each with its own step sizes),
-/// X starting at 0, until every column has ‖r‖ ≤ tol·‖b‖ (columns with b = 0 give 0). Returns the
-/// largest relative residual reached, or a negative value when stopped early through `stop`.
-template <int K>
-inline double pcg(const Multigrid& mg, const Block<K>& B, Block<K>& X, double tol, int max_iter, MgWork<K>& w,
-                  const std::atomic<bool>& stop) {
-  using Row = Eigen::Array<double, 1, K>;
-  const SpMatR& A = mg.levels[0].A;
-  const Eigen::Index n = B.rows();
-  X.setZero(n, K);
-  const Row bn = B.colwise().norm().array();
-  Eigen::Array<bool, 1, K> active = bn > 0.0;
-  if (!active.any()) return 0.0;
-  Block<K> R = B, Z(n, K), P(n, K), AP(n, K);
-  vcycle<K>(mg, R, Z, w);
-  P = Z;
-  Row rz = (R.array() * Z.array()).colwise().sum();
-  Row rel = Row::Zero();
-  for (int it = 0; it < max_iter; ++it) {
-    if (stop.load()) return -1.0;
-    AP.noalias() = A * P;
-    const Row pAp = (P.array() * AP.array()).colwise().sum();
-    const Row alpha = (active && pAp > 0.0).select(rz / pAp, 0.0);
-    X.noalias() += P * alpha.matrix().asDiagonal();
-    R.noalias() -= AP * alpha.matrix().asDiagonal();
-    for (int k = 0; k < K; ++k)
-      if (active[k]) {
-        rel[k] = R.col(k).norm() / bn[k];
-        active[k] = rel[k] > tol && pAp[k] > 0.0;
-      }
-    if (!active.any()) break;
-    vcycle<K>(mg, R, Z, w);
-    const Row rz_new = (R.array() * Z.array()).colwise().sum();
-    const Row beta = active.select(rz_new / rz, 0.0);
-    P = Z + P * beta.matrix().asDiagonal();
-    rz = rz_new;
-  }
-  return rel.maxCoeff();
-}
-
-/// Builds the hierarchy on top of the fine operator A0 whose unknowns are the grid nodes `node`.
-inline void build_multigrid(const Grid& g, std::vector<long> node, SpMatR A0, Multigrid& mg) {
-  constexpr Eigen::Index coarse_size = 3000;
-  mg.levels.clear();
-  mg.levels.emplace_back();
-  {
-    MgLevel& l0 = mg.levels.back();
-    l0.n[0] = g.n[0], l0.n[1] = g.n[1], l0.n[2] = g.n[2];
-    l0.node = std::move(node);
-    l0.A = std::move(A0);
-  }
-  for (;;) {
-    MgLevel& f = mg.levels.back();
-    f.A.makeCompressed();
-    f.inv_diag = f.A.diagonal().cwiseInverse();
-    const bool small = f.A.rows() <= coarse_size || std::min({f.n[0], f.n[1], f.n[2]}) < 4 || mg.levels.size() >= 12;
-    if (small) break;
-    MgLevel c;
-    for (int d = 0; d < 3; ++d) c.n[d] = f.n[d] / 2 + 1;
-    const long cn = long(c.n[0]) * c.n[1] * c.n[2];
-    std::vector<int> cid(static_cast<size_t>(cn), -1);
-    auto parents = [&](long id, auto&& visit) {
-      const int i = int(id % f.n[0]), j = int((id / f.n[0]) % f.n[1]), k = int(id / (long(f.n[0]) * f.n[1]));
-      const int ii[3] = {i, j, k};
-      int lo[3], hi[3];
-      for (int d = 0; d < 3; ++d) lo[d] = ii[d] / 2, hi[d] = (ii[d] + 1) / 2;
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-          for (int x = lo[0]; x <= hi[0]; ++x) {
-            const double wgt =
-                (lo[0] == hi[0] ? 1.0 : 0.5) * (lo[1] == hi[1] ? 1.0 : 0.5) * (lo[2] == hi[2] ? 1.0 : 0.5);
-            visit(x + long(c.n[0]) * (y + long(c.n[1]) * z), wgt);
-          }
-    };
-    for (long id : f.node) parents(id, [&](long cnode, double) { cid[cnode] = 0; });
-    for (long id = 0; id < cn; ++id)
-      if (cid[id] == 0) {
-        cid[id] = int(c.node.size());
-        c.node.push_back(id);
-      }
-    std::vector<Eigen::Triplet<double, int>> trip;
-    trip.reserve(f.node.size() * 4);
-    for (size_t u = 0; u < f.node.size(); ++u)
-      parents(f.node[u], [&](long cnode, double wgt) { trip.emplace_back(int(u), cid[cnode], wgt); });
-    f.P.resize(Eigen::Index(f.node.size()), Eigen::Index(c.node.size()));
-    f.P.setFromTriplets(trip.begin(), trip.end());
-    f.Pt = f.P.transpose();
-    const SpMatR AP = f.A * f.P;
-    c.A = f.Pt * AP;
-    mg.levels.push_back(std::move(c));
-  }
-  // Coarsest level: exact sparse LDLT. A tiny diagonal shift keeps it definite where the Galerkin
-  // operator is only semi-definite (coarse nodes whose fine supports coincide at thin features).
-  Eigen::SparseMatrix<double> Ac = mg.levels.back().A;
-  const double shift = 1e-10 * (Ac.rows() ? Ac.diagonal().maxCoeff() : 1.0);
-  for (Eigen::Index i = 0; i < Ac.rows(); ++i) Ac.coeffRef(i, i) += shift;
-  mg.coarse.compute(Ac);
+/// Runs body(i, worker, stop) for i in [0, count) through parallel_blocks (worker in [0, threads)),
+/// with progress mapped to [f0, f1]; `stop` turns true once the user cancelled, so that a long body can
+/// return early. False when cancelled; an exception of a body (out of memory) is rethrown.
+template <class Body>
+inline bool run_tasks(long count, int threads, const Progress& progress, double f0, double f1, Body&& body) {
+  std::atomic<bool> stop{false};
+  const Progress sub = [&](double t) {
+    if (report(progress, f0 + (f1 - f0) * t)) return true;
+    stop.store(true);
+    return false;
+  };
+  return parallel_blocks(count, 1, threads, sub, [&](long b, long e, int worker) {
+    for (long i = b; i < e && !stop.load(); ++i) body(i, worker, stop);
+  });
 }
 
 }  // namespace harmonic_detail
@@ -362,10 +87,9 @@ inline void build_multigrid(const Grid& g, std::vector<long> node, SpMatR A0, Mu
 /// (an open cage, vertices outside the cage). `threads` ≤ 0 means all hardware threads. Fails, leaving
 /// W untouched, on empty / non-finite input, face indices out of range, a grid out of range, running
 /// out of memory, or when cancelled through `progress` (message "cancelled").
-/// Cost: one multigrid-preconditioned CG solve (5-7 iterations) per cage vertex, four handles at a time
-/// per thread; memory grows with the grid³ nodes (a 128 grid, ~2.3M nodes: about 0.5 GB on two threads;
-/// the solving threads are capped to keep their scratch within ~1.5 GB). The results do not depend on
-/// the thread count.
+/// Cost: one multigrid-preconditioned CG solve (multigrid.h) per cage vertex, four handles at a time
+/// per thread; memory grows with the grid³ nodes, and the solving threads are capped so that their
+/// scratch stays within a fixed budget. The results do not depend on the thread count.
 inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, int grid, Eigen::MatrixXd& W,
                                    const Progress& progress = {}, int threads = 0) {
   using namespace harmonic_detail;
@@ -418,13 +142,12 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
       tmin[f] = C[CF(f, 0)].cwiseMin(C[CF(f, 1)]).cwiseMin(C[CF(f, 2)]);
       tmax[f] = C[CF(f, 0)].cwiseMax(C[CF(f, 1)]).cwiseMax(C[CF(f, 2)]);
     }
-    bool failed = false;
     auto node_range = [&](double a, double b, int d, int& i0, int& i1) {
       i0 = std::max(0, int(std::ceil((a - reach - g.origin[d]) / g.h)));
       i1 = std::min(g.n[d] - 1, int(std::floor((b + reach - g.origin[d]) / g.h)));
     };
     // One z-slab per task: no two threads write the same node.
-    if (!run_parallel(
+    if (!run_tasks(
             g.n[2], threads, progress, 0.0, 0.04,
             [&](long k, int, const std::atomic<bool>&) {
               const double z = g.origin[2] + k * g.h;
@@ -438,13 +161,12 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
                   for (int i = i0; i <= i1; ++i) {
                     const long id = g.index(i, j, int(k));
                     const double d2 =
-                        closest_on_triangle(g.position(i, j, int(k)), C[CF(f, 0)], C[CF(f, 1)], C[CF(f, 2)], b3);
+                        closest_point_on_triangle(g.position(i, j, int(k)), C[CF(f, 0)], C[CF(f, 1)], C[CF(f, 2)], b3);
                     if (d2 < dist2[id] && d2 <= reach * reach) dist2[id] = d2, tri[id] = int(f);
                   }
               }
-            },
-            failed))
-      return failed ? Status::error("harmonic coordinates: out of memory") : Status::error("cancelled");
+            }))
+      return Status::error("cancelled");
 
     // ---- inside / outside by the generalized winding number ----
     std::vector<char> inside(static_cast<size_t>(N), 0);
@@ -496,7 +218,7 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
     }
     std::vector<char> eval_inside(eval.size(), 0);
     constexpr long chunk = 256;
-    if (!run_parallel((long(eval.size()) + chunk - 1) / chunk, threads, progress, 0.04, 0.12,
+    if (!run_tasks((long(eval.size()) + chunk - 1) / chunk, threads, progress, 0.04, 0.12,
                       [&](long c, int, const std::atomic<bool>&) {
                         const long e1 = std::min<long>(long(eval.size()), (c + 1) * chunk);
                         for (long e = c * chunk; e < e1; ++e) {
@@ -505,9 +227,8 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
                           // |w|: an inward-oriented cage has winding number -1 inside.
                           eval_inside[e] = std::abs(winding_number(cage.V, CF, g.position(i, j, k).transpose())) > 0.5;
                         }
-                      },
-                      failed))
-      return failed ? Status::error("harmonic coordinates: out of memory") : Status::error("cancelled");
+                      }))
+      return Status::error("cancelled");
     std::vector<char> seed_inside(region_seed.size(), 0);
     for (size_t e = 0; e < eval.size(); ++e) {
       inside[eval[e]] = eval_inside[e];
@@ -586,7 +307,7 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
     const long nD = long(dir_node.size());
     Eigen::MatrixXd dir_bary(nD, 3);
     std::vector<int> dir_tri(static_cast<size_t>(nD));
-    if (!run_parallel((nD + chunk - 1) / chunk, threads, progress, 0.12, 0.15,
+    if (!run_tasks((nD + chunk - 1) / chunk, threads, progress, 0.12, 0.15,
                       [&](long c, int, const std::atomic<bool>&) {
                         const long e1 = std::min<long>(nD, (c + 1) * chunk);
                         double b3[3];
@@ -599,7 +320,7 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
                           if (f0 < 0) f0 = 0, f1 = nF;
                           double best = std::numeric_limits<double>::infinity();
                           for (long f = f0; f < f1; ++f) {
-                            const double d2 = closest_on_triangle(p, C[CF(f, 0)], C[CF(f, 1)], C[CF(f, 2)], b3);
+                            const double d2 = closest_point_on_triangle(p, C[CF(f, 0)], C[CF(f, 1)], C[CF(f, 2)], b3);
                             if (d2 < best) {
                               best = d2;
                               dir_tri[e] = int(f);
@@ -607,9 +328,8 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
                             }
                           }
                         }
-                      },
-                      failed))
-      return failed ? Status::error("harmonic coordinates: out of memory") : Status::error("cancelled");
+                      }))
+      return Status::error("cancelled");
     dist2.clear(), dist2.shrink_to_fit();
     tri.clear(), tri.shrink_to_fit();
 
@@ -669,14 +389,14 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
       constexpr int K = 4;
       const long blocks = (nC + K - 1) / K;
       // Each solving thread holds about ten blocks of #unknowns × K doubles on the fine level (plus
-      // ~15% on the coarse ones); cap the threads so that these stay within ~1.5 GB.
+      // a share more on the coarse ones); cap the threads so that these stay within the budget.
       const double per_solver = 11.5 * double(nU) * K * sizeof(double);
       const long by_memory = std::max(1L, long(1.5e9 / per_solver));
       const int solvers = int(std::min<long>({long(threads), blocks, by_memory}));
       std::vector<MgWork<K>> work;
       for (int t = 0; t < solvers; ++t) work.emplace_back(mg);
       std::atomic<bool> unconverged{false};
-      if (!run_parallel(
+      if (!run_tasks(
               blocks, solvers, progress, 0.2, 1.0,
               [&](long blk, int worker, const std::atomic<bool>& stop) {
                 const long j0 = blk * K, cols = std::min<long>(K, nC - j0);
@@ -689,9 +409,8 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
                 X = X.cwiseMax(0.0).cwiseMin(1.0);
                 const Block<K> Y = Wint * X;
                 Wn.middleCols(j0, cols) += Y.leftCols(cols);
-              },
-              failed))
-        return failed ? Status::error("harmonic coordinates: out of memory") : Status::error("cancelled");
+              }))
+        return Status::error("cancelled");
       if (unconverged.load()) result.warnings.push_back("harmonic coordinates: the grid solver did not fully converge");
     } else {
       result.warnings.push_back("harmonic coordinates: no grid node lies inside the cage (raise the grid)");

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -13,7 +15,7 @@
 
 namespace cagelab {
 
-/// Blocks of 32 rows a coordinate kernel's worker claims at a time (see parallel_blocks).
+/// Blocks of rows a coordinate kernel's worker claims at a time (see parallel_blocks).
 inline constexpr long kBlocksPerClaim = 16;
 
 /// Number of worker threads for a request: `requested` when positive, else every hardware thread.
@@ -29,7 +31,8 @@ inline int resolve_thread_count(int requested) {
 /// last rows and the next block's first rows of a column-major result share cache lines). Claims are
 /// kept small enough that every thread gets at least 32 of them, so that the threads still finish
 /// together. Returns false when `progress` cancelled; the blocks already claimed are finished, the
-/// others never run.
+/// others never run. An exception thrown by `fn` (e.g. std::bad_alloc) stops the other threads and is
+/// rethrown on the calling thread once they have all finished.
 template <class Fn>
 bool parallel_blocks(long n, long block, int threads, const Progress& progress, Fn&& fn, long per_claim = 1) {
   if (n <= 0) return report(progress, 1.0);
@@ -41,6 +44,13 @@ bool parallel_blocks(long n, long block, int threads, const Progress& progress, 
   std::atomic<long> next{0};
   std::atomic<long> done{0};
   std::atomic<bool> cancel{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto keep_error = [&] {
+    std::lock_guard<std::mutex> lock(error_mutex);
+    if (!error) error = std::current_exception();
+    cancel.store(true);
+  };
 
   auto work_one = [&](int worker) -> bool {
     const long c = next.fetch_add(1, std::memory_order_relaxed);
@@ -55,7 +65,11 @@ bool parallel_blocks(long n, long block, int threads, const Progress& progress, 
   pool.reserve(static_cast<size_t>(threads - 1));
   for (int t = 1; t < threads; ++t)
     pool.emplace_back([&, t] {
-      while (!cancel.load(std::memory_order_relaxed) && work_one(t)) {
+      try {
+        while (!cancel.load(std::memory_order_relaxed) && work_one(t)) {
+        }
+      } catch (...) {
+        keep_error();
       }
     });
 
@@ -63,17 +77,22 @@ bool parallel_blocks(long n, long block, int threads, const Progress& progress, 
   auto last = clock::now();
   bool cancelled = !report(progress, 0.0);
   if (cancelled) cancel.store(true);
-  while (!cancelled && work_one(0)) {
-    const auto now = clock::now();
-    if (progress && now - last > std::chrono::milliseconds(30)) {
-      last = now;
-      if (!progress(static_cast<double>(done.load()) / static_cast<double>(nblocks))) {
-        cancelled = true;
-        cancel.store(true);
+  try {
+    while (!cancelled && !cancel.load(std::memory_order_relaxed) && work_one(0)) {
+      const auto now = clock::now();
+      if (progress && now - last > std::chrono::milliseconds(30)) {
+        last = now;
+        if (!progress(static_cast<double>(done.load()) / static_cast<double>(nblocks))) {
+          cancelled = true;
+          cancel.store(true);
+        }
       }
     }
+  } catch (...) {
+    keep_error();
   }
   for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
   if (!cancelled && !report(progress, 1.0)) cancelled = true;
   return !cancelled;
 }

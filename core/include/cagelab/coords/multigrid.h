@@ -1,0 +1,211 @@
+#pragma once
+/// A Galerkin multigrid solver for SPD systems on the nodes of a regular 3D grid, used as the
+/// preconditioner of a block conjugate gradient: K right-hand sides are solved together, so that every
+/// sparse matrix read serves K values. The grid-based coordinate types (harmonic.h) solve one system per
+/// cage vertex with it.
+///
+///   multigrid::Multigrid mg;
+///   multigrid::build_multigrid(grid, unknown_nodes, A, mg);     // once per operator
+///   multigrid::MgWork<4> work(mg);                              // per solving thread
+///   double rel = multigrid::pcg<4>(mg, B, X, 1e-10, 200, work, stop);
+///
+/// Coarsening: each coarse node covers 2³ fine cells, trilinear prolongation P, coarse operator Pᵀ A P;
+/// the coarsest level (at most a few thousand unknowns) is factorised with a sparse LDLT.
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <atomic>
+#include <vector>
+
+namespace cagelab::multigrid {
+
+using Vec3 = Eigen::Vector3d;
+using SpMatR = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+
+/// A regular grid of nodes origin + h·(i, j, k), i < nx, j < ny, k < nz.
+struct Grid {
+  Vec3 origin = Vec3::Zero();
+  double h = 1;
+  int n[3] = {0, 0, 0};
+  long size() const { return long(n[0]) * n[1] * n[2]; }
+  long index(int i, int j, int k) const { return i + long(n[0]) * (j + long(n[1]) * k); }
+  void coords(long id, int& i, int& j, int& k) const {
+    i = int(id % n[0]);
+    j = int((id / n[0]) % n[1]);
+    k = int(id / (long(n[0]) * n[1]));
+  }
+  Vec3 position(int i, int j, int k) const { return origin + h * Vec3(i, j, k); }
+};
+
+/// One level of the multigrid hierarchy: the operator on this level's unknowns (grid nodes) and the
+/// trilinear prolongation from the next coarser level.
+struct MgLevel {
+  int n[3] = {0, 0, 0};      ///< grid dimensions of this level
+  std::vector<long> node;    ///< unknown → node index on this level's grid
+  SpMatR A;                  ///< #unknowns square, SPD (semi-definite on coarse levels at most)
+  Eigen::VectorXd inv_diag;  ///< 1 / diag(A)
+  SpMatR P, Pt;              ///< #unknowns × #coarse unknowns, and its transpose
+};
+
+/// Galerkin multigrid hierarchy; one symmetric V-cycle is the conjugate-gradient preconditioner.
+struct Multigrid {
+  std::vector<MgLevel> levels;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarse;
+  int sweeps = 2;  ///< Gauss-Seidel sweeps before and after each coarse correction
+};
+
+/// K right-hand sides solved together: every sparse matrix read then serves K values (one SIMD row).
+template <int K>
+using Block = Eigen::Matrix<double, Eigen::Dynamic, K, Eigen::RowMajor>;
+
+/// Scratch blocks of one solving thread, per level.
+template <int K>
+struct MgWork {
+  std::vector<Block<K>> x, b, r;
+  explicit MgWork(const Multigrid& mg) {
+    for (const auto& l : mg.levels) {
+      const Eigen::Index m = l.A.rows();
+      x.emplace_back(m, K), b.emplace_back(m, K), r.emplace_back(m, K);
+    }
+  }
+};
+
+template <int K>
+inline void gauss_seidel(const MgLevel& l, const Block<K>& b, Block<K>& x, bool forward) {
+  const Eigen::Index m = l.A.rows();
+  const int* outer = l.A.outerIndexPtr();
+  const int* inner = l.A.innerIndexPtr();
+  const double* val = l.A.valuePtr();
+  for (Eigen::Index s = 0; s < m; ++s) {
+    const Eigen::Index i = forward ? s : m - 1 - s;
+    Eigen::Matrix<double, 1, K> acc = b.row(i);
+    for (int k = outer[i]; k < outer[i + 1]; ++k)
+      if (inner[k] != i) acc -= val[k] * x.row(inner[k]);
+    x.row(i) = acc * l.inv_diag[i];
+  }
+}
+
+/// z = M⁻¹ r: one V-cycle from zero, forward Gauss-Seidel before and backward after each coarse
+/// correction, exact coarsest solve; hence a symmetric preconditioner.
+template <int K>
+inline void vcycle(const Multigrid& mg, const Block<K>& r, Block<K>& z, MgWork<K>& w) {
+  w.b[0] = r;
+  const size_t L = mg.levels.size();
+  for (size_t l = 0; l + 1 < L; ++l) {
+    const MgLevel& lv = mg.levels[l];
+    w.x[l].setZero();
+    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, w.b[l], w.x[l], true);
+    w.r[l].noalias() = w.b[l] - lv.A * w.x[l];
+    w.b[l + 1].noalias() = lv.Pt * w.r[l];
+  }
+  w.x[L - 1] = mg.coarse.solve(w.b[L - 1]);
+  for (size_t l = L - 1; l-- > 0;) {
+    const MgLevel& lv = mg.levels[l];
+    w.x[l].noalias() += lv.P * w.x[l + 1];
+    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, w.b[l], w.x[l], false);
+  }
+  z = w.x[0];
+}
+
+/// Preconditioned conjugate gradients on A X = B, column by column (each with its own step sizes),
+/// X starting at 0, until every column has ‖r‖ ≤ tol·‖b‖ (columns with b = 0 give 0). Returns the
+/// largest relative residual reached, or a negative value when stopped early through `stop`.
+template <int K>
+inline double pcg(const Multigrid& mg, const Block<K>& B, Block<K>& X, double tol, int max_iter, MgWork<K>& w,
+                  const std::atomic<bool>& stop) {
+  using Row = Eigen::Array<double, 1, K>;
+  const SpMatR& A = mg.levels[0].A;
+  const Eigen::Index n = B.rows();
+  X.setZero(n, K);
+  const Row bn = B.colwise().norm().array();
+  Eigen::Array<bool, 1, K> active = bn > 0.0;
+  if (!active.any()) return 0.0;
+  Block<K> R = B, Z(n, K), P(n, K), AP(n, K);
+  vcycle<K>(mg, R, Z, w);
+  P = Z;
+  Row rz = (R.array() * Z.array()).colwise().sum();
+  Row rel = Row::Zero();
+  for (int it = 0; it < max_iter; ++it) {
+    if (stop.load()) return -1.0;
+    AP.noalias() = A * P;
+    const Row pAp = (P.array() * AP.array()).colwise().sum();
+    const Row alpha = (active && pAp > 0.0).select(rz / pAp, 0.0);
+    X.noalias() += P * alpha.matrix().asDiagonal();
+    R.noalias() -= AP * alpha.matrix().asDiagonal();
+    for (int k = 0; k < K; ++k)
+      if (active[k]) {
+        rel[k] = R.col(k).norm() / bn[k];
+        active[k] = rel[k] > tol && pAp[k] > 0.0;
+      }
+    if (!active.any()) break;
+    vcycle<K>(mg, R, Z, w);
+    const Row rz_new = (R.array() * Z.array()).colwise().sum();
+    const Row beta = active.select(rz_new / rz, 0.0);
+    P = Z + P * beta.matrix().asDiagonal();
+    rz = rz_new;
+  }
+  return rel.maxCoeff();
+}
+
+/// Builds the hierarchy on top of the fine operator A0 whose unknowns are the grid nodes `node`.
+inline void build_multigrid(const Grid& g, std::vector<long> node, SpMatR A0, Multigrid& mg) {
+  constexpr Eigen::Index coarse_size = 3000;
+  mg.levels.clear();
+  mg.levels.emplace_back();
+  {
+    MgLevel& l0 = mg.levels.back();
+    l0.n[0] = g.n[0], l0.n[1] = g.n[1], l0.n[2] = g.n[2];
+    l0.node = std::move(node);
+    l0.A = std::move(A0);
+  }
+  for (;;) {
+    MgLevel& f = mg.levels.back();
+    f.A.makeCompressed();
+    f.inv_diag = f.A.diagonal().cwiseInverse();
+    const bool small = f.A.rows() <= coarse_size || std::min({f.n[0], f.n[1], f.n[2]}) < 4 || mg.levels.size() >= 12;
+    if (small) break;
+    MgLevel c;
+    for (int d = 0; d < 3; ++d) c.n[d] = f.n[d] / 2 + 1;
+    const long cn = long(c.n[0]) * c.n[1] * c.n[2];
+    std::vector<int> cid(static_cast<size_t>(cn), -1);
+    auto parents = [&](long id, auto&& visit) {
+      const int i = int(id % f.n[0]), j = int((id / f.n[0]) % f.n[1]), k = int(id / (long(f.n[0]) * f.n[1]));
+      const int ii[3] = {i, j, k};
+      int lo[3], hi[3];
+      for (int d = 0; d < 3; ++d) lo[d] = ii[d] / 2, hi[d] = (ii[d] + 1) / 2;
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
+            const double wgt =
+                (lo[0] == hi[0] ? 1.0 : 0.5) * (lo[1] == hi[1] ? 1.0 : 0.5) * (lo[2] == hi[2] ? 1.0 : 0.5);
+            visit(x + long(c.n[0]) * (y + long(c.n[1]) * z), wgt);
+          }
+    };
+    for (long id : f.node) parents(id, [&](long cnode, double) { cid[cnode] = 0; });
+    for (long id = 0; id < cn; ++id)
+      if (cid[id] == 0) {
+        cid[id] = int(c.node.size());
+        c.node.push_back(id);
+      }
+    std::vector<Eigen::Triplet<double, int>> trip;
+    trip.reserve(f.node.size() * 4);
+    for (size_t u = 0; u < f.node.size(); ++u)
+      parents(f.node[u], [&](long cnode, double wgt) { trip.emplace_back(int(u), cid[cnode], wgt); });
+    f.P.resize(Eigen::Index(f.node.size()), Eigen::Index(c.node.size()));
+    f.P.setFromTriplets(trip.begin(), trip.end());
+    f.Pt = f.P.transpose();
+    const SpMatR AP = f.A * f.P;
+    c.A = f.Pt * AP;
+    mg.levels.push_back(std::move(c));
+  }
+  // Coarsest level: exact sparse LDLT. A tiny diagonal shift keeps it definite where the Galerkin
+  // operator is only semi-definite (coarse nodes whose fine supports coincide at thin features).
+  Eigen::SparseMatrix<double> Ac = mg.levels.back().A;
+  const double shift = 1e-10 * (Ac.rows() ? Ac.diagonal().maxCoeff() : 1.0);
+  for (Eigen::Index i = 0; i < Ac.rows(); ++i) Ac.coeffRef(i, i) += shift;
+  mg.coarse.compute(Ac);
+}
+
+
+}  // namespace cagelab::multigrid
