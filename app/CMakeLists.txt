@@ -3,7 +3,7 @@ file(GLOB_RECURSE CAGELAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 list(FILTER CAGELAB_APP_SOURCES EXCLUDE REGEX ".*/(main|bench_main)\\.cpp$")
 add_library(cagelab_app STATIC ${CAGELAB_APP_SOURCES})
 target_include_directories(cagelab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cagelab_app PUBLIC cagelab_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cagelab_app PUBLIC cagelab_render cagelab_gui_deps CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(cagelab_app PUBLIC CAGELAB_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets"
                                               CAGELAB_VERSION="${PROJECT_VERSION}")
 # The heavy headers most of its files include, parsed once; and its files compiled in groups of six

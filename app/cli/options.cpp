@@ -29,20 +29,12 @@ void add_scene_options(CLI::App* cmd, SceneInput& in) {
 Status read_scene_input(const SceneInput& in, Mesh& character, Mesh& cage) {
   if (!in.fbx.empty()) {
     if (!in.mesh.empty() || !in.cage.empty()) return Status::error("give either --fbx or --mesh and --cage, not both");
-    SceneFile scene;
-    Status s = read_scene(in.fbx, scene);
-    if (!s) return s;
     SceneChoice choice;
     choice.character = in.fbx_character;
     choice.cage = in.fbx_cage;
-    long ch = -1, cg = -1;
-    Status p = pick_scene_meshes(scene, choice, ch, cg);
-    if (!p)
-      return Status::error(p.message + " (pick them with --fbx-character N --fbx-cage N, numbered as `cagelab info " +
-                           in.fbx + "` lists them)");
-    character = std::move(scene.geometry[static_cast<size_t>(ch)]);
-    cage = std::move(scene.geometry[static_cast<size_t>(cg)]);
-    return s;
+    return import_scene(in.fbx, character, cage, choice,
+                        " (pick them with --fbx-character N --fbx-cage N, numbered as `cagelab info " + in.fbx +
+                            "` lists them)");
   }
   if (in.fbx_character >= 0 || in.fbx_cage >= 0) return Status::error("--fbx-character and --fbx-cage need --fbx");
   if (in.mesh.empty() || in.cage.empty()) return Status::error("give --mesh and --cage (or --fbx)");

@@ -65,7 +65,7 @@ int start_viewer(const ViewerCli& o, bool default_scene) {
     std::cerr << "cagelab: " << coords.message << "\n";
     return 2;
   }
-  v.harmonic_grid = o.bind.params.grid();
+  v.coord_params = o.bind.params;
   if (!parse_size(o.size, v.width, v.height)) {
     std::cerr << "cagelab: --window-size: '" << o.size << "' is not WxH\n";
     return 2;

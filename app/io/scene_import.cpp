@@ -304,13 +304,14 @@ Status list_scene_meshes(const std::string& path, std::vector<SceneMeshInfo>& ou
   return s;
 }
 
-Status import_scene(const std::string& path, Mesh& character, Mesh& cage, const SceneChoice& choice) {
+Status import_scene(const std::string& path, Mesh& character, Mesh& cage, const SceneChoice& choice,
+                    const std::string& pick_hint) {
   SceneFile scene;
   Status s = read_scene(path, scene);
   if (!s) return s;
   long ch = -1, cg = -1;
   Status p = pick_scene_meshes(scene, choice, ch, cg);
-  if (!p) return p;
+  if (!p) return Status::error(p.message + pick_hint);
   character = std::move(scene.geometry[static_cast<size_t>(ch)]);
   cage = std::move(scene.geometry[static_cast<size_t>(cg)]);
   return s;

@@ -97,8 +97,9 @@ Status list_scene_meshes(const std::string& path, std::vector<SceneMeshInfo>& ou
 
 /// Reads a scene file and returns its character and cage (see pick_scene_meshes). On failure both
 /// meshes are left untouched; when the names are missing the message lists the meshes, and
-/// list_scene_meshes gives them for the user to pick.
-Status import_scene(const std::string& path, Mesh& character, Mesh& cage, const SceneChoice& choice = {});
+/// list_scene_meshes gives them for the user to pick; `pick_hint` is appended to that message.
+Status import_scene(const std::string& path, Mesh& character, Mesh& cage, const SceneChoice& choice = {},
+                    const std::string& pick_hint = "");
 
 /// Prints the nodes, meshes and counts of a scene read from `path` (read_scene) and which entries would
 /// be the character and the cage.

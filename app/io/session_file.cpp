@@ -266,6 +266,17 @@ SessionData read_session(const json& j, const std::string& folder, bool check_fi
   }
   const std::string& coords = text(member(j, "", "coords"), "\"coords\"");
   if (!parse_coord_kind(coords, d.coords)) fail("\"coords\"", "'" + coords + "' is not none, " + coord_tokens());
+  // Optional (sessions written before it have the defaults): {"grid": 64, ...}, each in its range.
+  if (const json* params = optional_member(j, "", "coord_params")) {
+    if (!params->is_object()) fail("\"coord_params\"", "expected an object");
+    for (const CoordParam& p : coord_params())
+      if (const json* v = optional_member(*params, "\"coord_params\"", p.key)) {
+        const std::string where = std::string("\"coord_params\".\"") + p.key + "\"";
+        d.coord_params[p.id] = p.integer ? static_cast<double>(integer_in(*v, where, static_cast<long>(p.min),
+                                                                           static_cast<long>(p.max)))
+                                         : number_in(*v, where, p.min, p.max);
+      }
+  }
 
   const long count = integer_in(member(j, "", "cage_vertex_count"), "\"cage_vertex_count\"", 4, 1L << 26);
   d.cage_pose = pose_rows(member(j, "", "pose"), "\"pose\"", count);
@@ -337,6 +348,14 @@ std::string session_to_json(const SessionData& d, const std::string& session_fol
     j["cage"] = file_ref(d.cage_path, session_folder);
   }
   j["coords"] = coord_kind_name(d.coords);
+  json params = json::object();
+  for (const CoordParam& p : coord_params()) {
+    if (p.integer)
+      params[p.key] = static_cast<long>(d.coord_params[p.id]);
+    else
+      params[p.key] = d.coord_params[p.id];
+  }
+  j["coord_params"] = params;
   j["cage_vertex_count"] = d.cage_pose.rows();
   j["pose"] = matrix_rows(d.cage_pose);
   json keys = json::array();

@@ -8,6 +8,7 @@
 //     "character": "walk.obj",            // or "scene": {"path": "walk.fbx", "character": -1, "cage": -1}
 //     "cage": "walk_cage.obj",            //   (-1 = the node named Character / Cage, else the entry number)
 //     "coords": "mvc",                    // none or a token of the table (coord_types.h)
+//     "coord_params": {"grid": 64},       // the types' parameters (optional)
 //     "cage_vertex_count": 8,
 //     "pose": [[x, y, z], ...],           // #C rows, full precision
 //     "animation": {"interpolation": "linear", "time": 0.5, "keyframes": [{"time": 0, "pose": [[...]]}]},
@@ -53,6 +54,7 @@ struct SessionData {
   long scene_character = -1;   ///< entry of the scene (-1: the node named Character)
   long scene_cage = -1;        ///< entry of the scene (-1: the node named Cage)
   CoordKind coords = CoordKind::MeanValue;
+  CoordParams coord_params;    ///< the parameters of the coordinate types (the harmonic grid)
   Eigen::MatrixXd cage_pose;   ///< #C×3
   Interpolation interpolation = Interpolation::Linear;
   std::vector<Keyframe> keyframes;  ///< sorted by time, each pose #C×3

@@ -70,12 +70,17 @@ void draw_cage_panel(AppState& s) {
     std::string label = p.label;
     for (const CoordType& t : coord_types())
       if (t.takes(p.id)) label = std::string(t.label) + " " + p.key;
-    int value = static_cast<int>(s.ui.harmonic_grid);
     ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8.0f);
     ImGui::BeginDisabled(s.ui.worker.busy());
-    if (ImGui::SliderInt(label.c_str(), &value, static_cast<int>(p.ui_min), static_cast<int>(p.ui_max), "%d cells") &&
-        value != s.ui.harmonic_grid)
-      set_harmonic_grid(s, value);
+    if (p.integer) {
+      int value = static_cast<int>(s.ui.coord_params[p.id]);
+      if (ImGui::SliderInt(label.c_str(), &value, static_cast<int>(p.ui_min), static_cast<int>(p.ui_max)))
+        set_coord_param(s, p.id, value);
+    } else {
+      float value = static_cast<float>(s.ui.coord_params[p.id]);
+      if (ImGui::SliderFloat(label.c_str(), &value, static_cast<float>(p.ui_min), static_cast<float>(p.ui_max)))
+        set_coord_param(s, p.id, value);
+    }
     ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("%s (%g-%g)", p.help, p.ui_min, p.ui_max);

@@ -20,8 +20,8 @@ const ImGuiWindowFlags kFloating = ImGuiWindowFlags_NoDecoration | ImGuiWindowFl
                                    ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
 
 /// A combo over `options`, each named by `label`: the chosen option, or `current`.
-template <class T, size_t N>
-T choice_combo(const char* id, T current, const T (&options)[N], const char* (*label)(T), float width) {
+template <class T, class Options>
+T choice_combo(const char* id, T current, const Options& options, const char* (*label)(T), float width) {
   T chosen = current;
   ImGui::SetNextItemWidth(width);
   if (ImGui::BeginCombo(id, label(current))) {
@@ -34,7 +34,7 @@ T choice_combo(const char* id, T current, const T (&options)[N], const char* (*l
 
 /// A combo of the comparison's coordinate types; true when `kind` changed.
 bool kind_combo(const char* id, CoordKind& kind, float width) {
-  const CoordKind chosen = choice_combo(id, kind, kCompareKinds, coord_kind_label, width);
+  const CoordKind chosen = choice_combo(id, kind, compare_kinds(), coord_kind_label, width);
   const bool changed = chosen != kind;
   kind = chosen;
   return changed;

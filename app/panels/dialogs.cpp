@@ -2,11 +2,12 @@
 // dropped mesh may raise (character or cage?), "Unsaved changes" (Save / Don't save / Cancel) and the
 // offer to recover an autosave.
 #include <filesystem>
+#include <utility>
 
 #include "app/state/animation_state.h"
 #include "app/state/commands.h"
 #include "app/panels/panels.h"
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 #include "app/state/session.h"
 
 namespace cagelab::app {
@@ -159,7 +160,9 @@ void run_file_action(AppState& s, FileAction action, const std::string& path) {
 }
 
 void draw_dialogs(AppState& s) {
-  // File browser.
+  // File browser: first the one the state asked for.
+  if (s.ui.dialog_request != FileAction::None)
+    open_file_dialog(s, std::exchange(s.ui.dialog_request, FileAction::None));
   if (s.ui.browser.is_open() && s.ui.browser.draw(s.ui.recent_files)) {
     const FileAction a = s.ui.browser_action;
     s.ui.browser_action = FileAction::None;

@@ -12,7 +12,6 @@ namespace cagelab::app {
 
 namespace {
 
-std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 void draw_reading(const AppState& s) {
   const double t = scene_read_seconds(s);

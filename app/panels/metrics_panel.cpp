@@ -46,7 +46,7 @@ void draw_metrics_window(AppState& s) {
   }
   const bool busy = s.ui.worker.busy();
   bool missing = false;
-  for (CoordKind k : kCompareKinds) missing |= cached_binding(s, k) == nullptr;
+  for (CoordKind k : compare_kinds()) missing |= cached_binding(s, k) == nullptr;
   ImGui::BeginDisabled(busy || !missing);
   if (ImGui::Button("Compute")) request_compare_bindings(s, true);
   ImGui::EndDisabled();
@@ -89,7 +89,7 @@ void draw_metrics_window(AppState& s) {
       ImGui::TableHeader(headers[i]);
       if (tips[i][0] && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tips[i]);
     }
-    for (CoordKind k : kCompareKinds) {
+    for (CoordKind k : compare_kinds()) {
       if (!cached_binding(s, k)) continue;
       ImGui::TableNextRow();
       ImGui::TableNextColumn();

@@ -23,7 +23,8 @@ void draw_menu_bar(AppState& s);  ///< panels/menu_bar.cpp
 /// rectangle is the canvas in ImGui units.
 void draw_canvas_overlay(AppState& s, ImVec2 canvas_min, ImVec2 canvas_max, Mode effective_mode);  ///< panels/canvas_overlay.cpp
 void draw_help_window(AppState& s);  ///< panels/help_window.cpp: the shortcuts table
-/// Modals: messages, the file browser, the "character or cage?" question for a dropped mesh.
+/// Modals: messages, the file browser (and the one UiState::dialog_request asks for), the "character or
+/// cage?" question for a dropped mesh.
 void draw_dialogs(AppState& s);  ///< panels/dialogs.cpp
 
 /// Opens the file browser for an action (the right title, filters and folder).

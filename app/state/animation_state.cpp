@@ -11,7 +11,6 @@
 #include "app/io/gltf_export.h"
 #include "app/io/video_export.h"
 #include "cagelab/animation_io.h"
-#include "render/canvas.h"
 
 namespace cagelab::app {
 
@@ -28,7 +27,7 @@ struct AnimationJob {
   long files = 0;
 
   // Record (GL thread)
-  std::unique_ptr<render::Canvas> canvas;
+  std::unique_ptr<FrameRenderer> renderer;
   FrameWriter writer;
   KeyframeTrack track;
   long frame = 0, frames = 0;
@@ -42,7 +41,7 @@ struct AnimationJob {
     if (worker.joinable()) worker.join();
     // The GL context may already be gone when the application closes mid-recording: the GPU objects
     // are left to the driver rather than deleted without a context.
-    if (canvas) (void)canvas.release();
+    if (renderer) (void)renderer.release();
   }
 };
 
@@ -382,9 +381,9 @@ bool start_export_gltf(AppState& s) {
   return true;
 }
 
-bool start_recording(AppState& s) {
+bool start_recording(AppState& s, std::unique_ptr<FrameRenderer> renderer) {
   AnimationState& a = s.animation;
-  if (a.job) return false;
+  if (a.job || !renderer) return false;
   if (animation_track(s).empty() || !s.has_cage()) {
     report_error(s, "no keyframes to record");
     return false;
@@ -414,6 +413,7 @@ bool start_recording(AppState& s) {
   }
   a.playing = false;
   job->gesture = begin_gesture(s);
+  job->renderer = std::move(renderer);
   a.job = std::move(job);
   return true;
 }
@@ -431,41 +431,33 @@ void finish_job(AppState& s, const Status& st, const std::string& done_text) {
 void step_recording(AppState& s, AnimationJob& j) {
   if (j.cancel) {
     j.writer.cancel();
-    j.canvas.reset();
+    j.renderer.reset();
     finish_job(s, Status::success(), "recording cancelled after " + std::to_string(j.frame) + " frames");
     return;
   }
   try {
-    if (!j.canvas) {
-      j.canvas = std::make_unique<render::Canvas>();
-      j.canvas->set_character(character_vertices(s), s.document.character->F, s.scene.character_front);
-      j.canvas->set_cage(s.document.cage_pose, s.document.cage->F);
-      j.canvas->set_selection(s.ui.selected);
-    }
     const double t = frame_time(j.frame, j.fps);
     s.animation.time = t;
     Eigen::MatrixXd pose = j.track.sample(t);
     if (pose != s.document.cage_pose) apply(s, SetCagePose{std::move(pose)}, j.gesture);
-    j.canvas->update_character(character_vertices(s));
-    j.canvas->update_cage(s.document.cage_pose);
-    const render::Image img = j.canvas->render_image(s.view.camera, s.view.render, j.width, j.height);
+    const render::Image img = j.renderer->render(s, j.width, j.height);
     const Status st = j.writer.write(img);
     if (!st) {
       j.writer.cancel();
-      j.canvas.reset();
+      j.renderer.reset();
       finish_job(s, st, "");
       return;
     }
   } catch (const std::exception& e) {
     j.writer.cancel();
-    j.canvas.reset();
+    j.renderer.reset();
     finish_job(s, Status::error(e.what()), "");
     return;
   }
   ++j.frame;
   j.progress = j.frames > 0 ? double(j.frame) / double(j.frames) : 1.0;
   if (j.frame >= j.frames) {
-    j.canvas.reset();
+    j.renderer.reset();
     const Status st = j.writer.finish();
     const long n = j.frame;
     const std::string target = j.target;

@@ -1,8 +1,9 @@
 #pragma once
 // The animator: a keyframe track of cage poses, the playhead and playback, animation files, and the
 // background jobs that export the frames as meshes (worker thread) or record them as images (on the
-// GL thread, one frame per UI frame at a fixed time step). Every pose change goes through
-// apply(SetCagePose), so the posed character follows the same path as any other pose edit.
+// GL thread, one frame per UI frame at a fixed time step, drawn by a FrameRenderer the viewer gives).
+// Every pose change goes through apply(SetCagePose), so the posed character follows the same path as
+// any other pose edit.
 //
 // The track itself is part of the document (Document::track, shared and immutable): every keyframe
 // edit below builds an edited copy and applies it as SetAnimation, so Ctrl+Z / Ctrl+Y undo and redo
@@ -15,10 +16,23 @@
 #include "cagelab/frame_export.h"
 #include "cagelab/keyframe_track.h"
 
+namespace cagelab::render {
+struct Image;
+}
+
 namespace cagelab::app {
 
 struct AppState;
 struct AnimationJob;  ///< an export or a recording in progress (animation_state.cpp)
+
+/// Draws a recording's frames: the viewer's offscreen canvas (app/viewer/video_capture.h). The job
+/// holds it and calls it on the GL thread, so the state itself needs no OpenGL.
+class FrameRenderer {
+ public:
+  virtual ~FrameRenderer() = default;
+  /// The character and the cage as `s` shows them now, width × height pixels; throws on failure.
+  virtual render::Image render(const AppState& s, int width, int height) = 0;
+};
 
 struct AnimationState {
   double time = 0.0;  ///< playhead, seconds
@@ -89,10 +103,10 @@ bool start_export_frames(AppState& s);
 /// worker thread: one sample per keyframe, or frames at gltf_fps; the cage too with gltf_with_cage.
 bool start_export_gltf(AppState& s);
 /// Starts recording the animation at s.animation.record_fps and the canvas size (rounded down to
-/// even for a video); step_animation_job() renders one frame per call.
-bool start_recording(AppState& s);
-/// Call once a UI frame with the GL context current: renders the next recorded frame, collects a
-/// finished export and reports its outcome.
+/// even for a video), drawn by `renderer`; step_animation_job() renders one frame per call.
+bool start_recording(AppState& s, std::unique_ptr<FrameRenderer> renderer);
+/// Call once a UI frame (with the GL context current while recording): renders the next recorded
+/// frame, collects a finished export and reports its outcome.
 void step_animation_job(AppState& s);
 void cancel_animation_job(AppState& s);
 bool animation_job_running(const AppState& s);

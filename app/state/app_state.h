@@ -23,7 +23,7 @@
 #include "app/panels/file_browser.h"
 #include "app/state/weights_worker.h"
 #include "cagelab/cage_check.h"
-#include "cagelab/coord_kind.h"
+#include "cagelab/coord_types.h"
 #include "cagelab/mesh.h"
 #include "render/camera.h"
 #include "render/front_face.h"
@@ -62,7 +62,7 @@ struct CachedBinding {
 /// Derived from the document and the binding cache by refresh_scene().
 struct Scene {
   Scene();
-  ~Scene();  // out of line: PosedCharacter is complete only there (commands.cpp)
+  ~Scene();  // out of line: PosedCharacter is complete only there (derived_state.cpp)
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
   std::shared_ptr<const Binding> binding;  ///< for document.coords, or null (no coords / not computed)
@@ -170,7 +170,7 @@ struct UiState {
   Mode mode = Mode::Camera;  ///< chosen with C / S / R / D or the Tools buttons
   bool cage_locked = false;
   std::vector<std::uint8_t> selected;  ///< one flag per cage vertex
-  int harmonic_grid = 64;              ///< grid of harmonic coordinates (cells on the longest side)
+  CoordParams coord_params;            ///< the parameters of the coordinate types (the harmonic grid)
 
   // Panels and windows
   bool show_left_column = true;
@@ -195,6 +195,8 @@ struct UiState {
   // Files
   FileBrowser browser;
   FileAction browser_action = FileAction::None;
+  /// A file dialog asked for by state code (a session's "Save as"), opened by the panels' next draw.
+  FileAction dialog_request = FileAction::None;
   std::vector<std::string> recent_files;
   std::string pending_drop;  ///< a dropped mesh waiting for "character or cage?"
   FbxImporterState fbx;      ///< the FBX importer panel's scene and picks (fbx_importer_state.h)

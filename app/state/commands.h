@@ -4,6 +4,10 @@
 // document snapshots), clears redo, marks the document dirty and updates what is derived from it
 // (the posed character follows through PosedCharacter::move_handles). Selection, camera and view
 // changes are plain functions: they are not undone.
+//
+// Defined by concern in app/state/: document.cpp (apply, undo, redo), selection.cpp, mesh_files.cpp
+// (opening, loading and saving), binding_cache.cpp (the bindings and their background jobs),
+// derived_state.cpp (what refresh_scene() derives and the view's framing) and messages.cpp.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -100,6 +104,8 @@ std::uint64_t begin_gesture(AppState& s);
 // ---- Selection (not undone) ----
 
 enum class SelectOp { Add, Remove, Replace, Toggle };
+/// Sizes the selection flags to the cage, clearing them when the vertex count changed.
+void fit_selection(AppState& s);
 /// Selects / deselects handle k (ignored when out of range).
 void select_handle(AppState& s, int k, SelectOp op = SelectOp::Add);
 void select_handles(AppState& s, const std::vector<int>& handles, SelectOp op = SelectOp::Add);
@@ -147,9 +153,10 @@ void open_file(AppState& s, const std::string& path);
 
 // ---- Weights ----
 
-/// Changes the harmonic coordinates' grid: forgets harmonic weights computed on another grid and,
-/// when harmonic coordinates are shown, computes them again in the background.
-void set_harmonic_grid(AppState& s, int grid);
+/// Changes a parameter of the coordinate types (coord_types.h; e.g. the grid of harmonic
+/// coordinates), clamped to its range: forgets the weights of the types that take it and, when such a
+/// type is shown, computes it again in the background. Ignored while a binding runs.
+void set_coord_param(AppState& s, CoordParamId id, double value);
 /// Computes the given kinds in the background for the current character and cage (kinds already
 /// cached are skipped). False when there is nothing to bind, a job already runs, or all are cached.
 bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds);
@@ -163,13 +170,25 @@ void maybe_auto_bind(AppState& s);
 void wait_for_weights(AppState& s);
 /// The cached binding of `kind` for the current character and cage, or null.
 std::shared_ptr<const Binding> cached_binding(const AppState& s, CoordKind kind);
+/// The same for another rest cage (the comparison view's second cage).
+std::shared_ptr<const Binding> cached_binding(const AppState& s, CoordKind kind,
+                                              const std::shared_ptr<const Mesh>& cage);
+/// Caches a binding read from a file for the current character and cage, in place of a cached one of
+/// the same kind; `origin` names where it came from.
+void replace_cached_binding(AppState& s, std::shared_ptr<const Binding> b, const std::string& origin);
 /// Where the cached binding came from ("computed in 0.8 s", a file name), or "".
 std::string binding_origin(const AppState& s, CoordKind kind);
 
 // ---- Derived state ----
 
+/// The last part of a path ("cage.obj"), as messages name files.
+std::string file_name(const std::string& path);
+
 /// Rebuilds the scene (binding lookup, pose, cage check) from the document.
 void refresh_scene(AppState& s);
+/// Looks up the binding of the document's coordinates again and poses the character with it (after the
+/// coordinates or the cached bindings changed).
+void rebuild_pose(AppState& s);
 /// The character as shown: posed when bound, at rest otherwise (empty without a character).
 const Eigen::MatrixXd& character_vertices(const AppState& s);
 /// Per character vertex, the summed weights of the selected handles (empty without a binding).

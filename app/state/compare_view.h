@@ -1,7 +1,8 @@
 #pragma once
 // The comparison view: the canvas split into two or four views of the same character, each deformed
-// by its own binding, plus the Metrics window's table. No OpenGL here: the viewer lays
-// the views out and routes the mouse, compare_renderer.h draws them, the tests drive the state directly.
+// by its own binding, plus the Metrics window's table. No OpenGL or input here: the viewer lays the
+// views out, compare_input.h routes the mouse and keys, compare_renderer.h draws them, and the tests
+// drive the state directly.
 //
 // Modes:
 //   - Deformation: the same cage with a different coordinate type per view;
@@ -20,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "cagelab/coord_kind.h"
+#include "cagelab/coord_types.h"
 #include "cagelab/mesh.h"
 #include "cagelab/metrics.h"
 #include "render/camera.h"
@@ -135,7 +136,7 @@ struct CompareState {
   std::vector<PoseDifferenceRow> pose_differences;  ///< against Document::coords, for the current pose
 };
 
-// ---- Layout and input ----
+// ---- Layout ----
 
 bool comparing(const AppState& s);  ///< more than one view
 void set_compare_layout(AppState& s, CompareLayout layout);
@@ -164,9 +165,6 @@ int difference_view(const AppState& s);
 std::vector<float> view_values(const AppState& s, int k);
 std::uint64_t view_values_key(const AppState& s, int k);
 
-/// Runs the viewer's mouse and shortcut handling for the active view: swaps in its own camera when
-/// the cameras are unlinked, and moves the second cage's handles in Second cage views.
-void handle_compare_input(AppState& s, double mouse_x, double mouse_y);
 /// Links or unlinks the cameras (unlinking starts every view at the linked camera).
 void set_link_cameras(AppState& s, bool linked);
 
@@ -185,16 +183,6 @@ void translate_second_selection(AppState& s, const Eigen::RowVector3d& d);
 /// Maps the selected handles of the second cage by p -> c + M (p - c), c their centroid; false when
 /// nothing is selected or the result is not finite.
 bool transform_second_selection(AppState& s, const Eigen::Matrix3d& M);
-/// A mouse motion of (dx, dy) pixels in the active view on the second cage's selection: a translation
-/// in the camera plane, or with `rotate` a rotation about the selection's centroid (half a turn per
-/// view height, as for the document's handles).
-bool second_cage_drag(AppState& s, double dx, double dy, bool rotate);
-/// Adds (or with `add` false removes) the second cage's handles whose projection with `cam` lies in
-/// the rectangle from (x0, y0) to (x1, y1) (pixels of the active view) to (from) its selection.
-void select_second_in_rectangle(AppState& s, const render::Camera& cam, double x0, double y0, double x1, double y1,
-                                bool add);
-/// Wheel notches on the second cage's selection: scales it about its centroid, 1% a notch.
-bool second_cage_wheel(AppState& s, double notches);
 
 // ---- Per frame ----
 
@@ -215,7 +203,11 @@ bool metrics_pending(const AppState& s);
 /// Blocks until the pending rows are done, then collects them (tests).
 void wait_for_metrics(AppState& s);
 
-/// The coordinate types the comparison offers.
-constexpr CoordKind kCompareKinds[] = {CoordKind::MeanValue, CoordKind::Green, CoordKind::Harmonic};
+/// The coordinate types the comparison offers: every type of the table, in its order.
+inline std::vector<CoordKind> compare_kinds() {
+  std::vector<CoordKind> kinds;
+  for (const CoordType& t : coord_types()) kinds.push_back(t.kind);
+  return kinds;
+}
 
 }  // namespace cagelab::app

@@ -9,9 +9,8 @@
 
 #include "app/state/animation_state.h"
 #include "app/state/commands.h"
-#include "app/panels/panels.h"
 #include "app/io/scene_import.h"
-#include "app/cli/scene_input.h"
+#include "app/cli/options.h"
 #include "cagelab/io/atomic_write.h"
 #include "cagelab/io/read_mesh.h"
 
@@ -43,7 +42,6 @@ std::string scene_entry_path(const std::string& file, long entry, const char* by
   return file + "#" + (entry < 0 ? std::string(by_name) : std::to_string(entry));
 }
 
-std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
 
 }  // namespace
 
@@ -71,6 +69,7 @@ Status session_from_state(const AppState& s, SessionData& out) {
     d.cage_path = doc.cage_path;
   }
   d.coords = doc.coords;
+  d.coord_params = s.ui.coord_params;
   d.cage_pose = doc.cage_pose;
   const KeyframeTrack& track = animation_track(s);
   d.interpolation = track.interpolation();
@@ -100,7 +99,7 @@ Status apply_session(AppState& s, const SessionData& d, const std::string& name)
     in.fbx = d.scene_path;
     in.fbx_character = d.scene_character;
     in.fbx_cage = d.scene_cage;
-    st = load_scene(in, *character, *cage);
+    st = read_scene_input(in, *character, *cage);
     doc.character_path = scene_entry_path(d.scene_path, d.scene_character, "Character");
     doc.cage_path = scene_entry_path(d.scene_path, d.scene_cage, "Cage");
   } else {
@@ -134,6 +133,16 @@ Status apply_session(AppState& s, const SessionData& d, const std::string& name)
   if (s.ui.worker.busy()) cancel_compute_weights(s);
   s.ui.worker.wait();
   poll_weights(s);
+  if (s.ui.coord_params != d.coord_params) {
+    s.ui.coord_params = d.coord_params;
+    // Weights computed with other parameters no longer stand for this session.
+    s.bindings.erase(std::remove_if(s.bindings.begin(), s.bindings.end(),
+                                    [](const CachedBinding& b) {
+                                      const CoordType* t = find_coord_type(b.kind);
+                                      return t && t->params != 0;
+                                    }),
+                     s.bindings.end());
+  }
   if (!apply(s, ReplaceDocument{std::move(doc)})) return Status::error(name + ": the pose does not fit the cage");
 
   AnimationState& a = s.animation;
@@ -222,7 +231,7 @@ void save_session_or_ask(AppState& s) {
     report_error(s, "nothing to save: open a character and a cage first");
     return;
   }
-  if (s.session.path.empty()) open_file_dialog(s, FileAction::SaveSession);
+  if (s.session.path.empty()) s.ui.dialog_request = FileAction::SaveSession;
   else
     save_session(s, s.session.path);
 }
@@ -246,7 +255,7 @@ void run_pending_action(AppState& s, const PendingAction& a) {
       s.ui.quit_requested = true;
       break;
     case PendingAction::Kind::New: new_document(s); break;
-    case PendingAction::Kind::OpenDialog: open_file_dialog(s, a.dialog); break;
+    case PendingAction::Kind::OpenDialog: s.ui.dialog_request = a.dialog; break;
     case PendingAction::Kind::OpenFile: open_file(s, a.path); break;
     case PendingAction::Kind::None: break;
   }
@@ -255,7 +264,7 @@ void run_pending_action(AppState& s, const PendingAction& a) {
 void answer_save(AppState& s) {
   if (s.session.path.empty()) {
     s.session.continue_after_save = true;  // dialogs.cpp runs the action once "Save as" succeeds
-    open_file_dialog(s, FileAction::SaveSession);
+    s.ui.dialog_request = FileAction::SaveSession;
     return;
   }
   if (save_session(s, s.session.path)) answer_dont_save(s);

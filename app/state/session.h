@@ -30,7 +30,8 @@ bool open_session(AppState& s, const std::string& path);
 /// Saves atomically; afterwards the document is clean, `session.path` is the file and the autosave is
 /// gone. A failed save leaves the old file as it was and the document unsaved.
 bool save_session(AppState& s, const std::string& path);
-/// Ctrl+S: saves to `session.path`, or opens "Save session as" for an untitled session.
+/// Ctrl+S: saves to `session.path`, or asks for "Save session as" (UiState::dialog_request) for an
+/// untitled session.
 void save_session_or_ask(AppState& s);
 
 // ---- Unsaved changes ----
@@ -39,7 +40,7 @@ void save_session_or_ask(AppState& s);
 /// otherwise keeps it in `session.pending` for the "Unsaved changes" modal (Save / Don't save /
 /// Cancel). A second request while one waits is ignored.
 void request(AppState& s, const PendingAction& a);
-/// Runs an action (the modal's Save / Don't save): quits, clears, opens a dialog or a file.
+/// Runs an action (the modal's Save / Don't save): quits, clears, asks for a file dialog or opens a file.
 void run_pending_action(AppState& s, const PendingAction& a);
 /// The user's answers to the modal.
 void answer_save(AppState& s);

@@ -18,8 +18,10 @@
 
 #include "app/state/animation_state.h"
 #include "app/state/commands.h"
+#include "app/viewer/compare_input.h"
 #include "app/viewer/compare_renderer.h"
 #include "app/viewer/interaction.h"
+#include "app/viewer/scripted_run.h"
 #include "app/panels/panels.h"
 #include "app/state/session.h"
 #include "app/state/settings.h"
@@ -58,20 +60,6 @@ namespace {
 
 double now_ms() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p * static_cast<double>(v.size())) - 1));
-  return v[i];
 }
 
 }  // namespace
@@ -166,7 +154,7 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
   s.view.camera.rotation = render::default_camera_rotation();
   // The scene: read now, bind in the background (progress in the Cage panel and on the canvas).
   s.document.coords = options.coords;
-  s.ui.harmonic_grid = options.harmonic_grid;
+  s.ui.coord_params = options.coord_params;
   const bool auto_bind = s.ui.auto_bind;
   s.ui.auto_bind = false;
   bool loaded = false;
@@ -237,20 +225,12 @@ void Viewer::update_title() {
 
 void Viewer::update_scene_bounds() {
   AppState& s = *state_;
-  const Eigen::MatrixXd& V = character_vertices(s);
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(1e300), hi = Eigen::RowVector3d::Constant(-1e300);
-  if (V.rows() > 0) {
-    lo = lo.cwiseMin(V.colwise().minCoeff());
-    hi = hi.cwiseMax(V.colwise().maxCoeff());
-  }
-  if (s.has_cage()) {
-    lo = lo.cwiseMin(s.document.cage_pose.colwise().minCoeff());
-    hi = hi.cwiseMax(s.document.cage_pose.colwise().maxCoeff());
-  }
-  if (lo[0] > hi[0]) return;
-  const Eigen::RowVector3d c = 0.5 * (lo + hi);
+  BoundingBox box = bounding_box(character_vertices(s));
+  if (s.has_cage()) box.extend(s.document.cage_pose);
+  if (box.empty()) return;
+  const Eigen::RowVector3d c = box.centre();
   s.view.camera.scene_centre = {c[0], c[1], c[2]};
-  s.view.camera.scene_radius = std::max(0.5 * (hi - lo).norm(), 1e-9);
+  s.view.camera.scene_radius = std::max(0.5 * box.diagonal(), 1e-9);
 }
 
 void Viewer::sync_canvas() {
@@ -556,85 +536,9 @@ bool Viewer::frame() {
   return !close_requested();
 }
 
-BenchReport Viewer::bench(int frames) {
-  AppState& s = *state_;
-  BenchReport r;
-  // Warm up until the background binding is done (the viewer stays live meanwhile).
-  while (s.ui.worker.busy() && frame()) {
-  }
-  poll_weights(s);
-  frame();
-  if (!s.has_cage() || !s.has_character()) return r;
-  // A few handles at one end of the cage (largest x), dragged up and down in the camera plane.
-  const Eigen::MatrixXd& C = s.document.cage_pose;
-  std::vector<int> order(static_cast<size_t>(C.rows()));
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return C(a, 0) > C(b, 0); });
-  order.resize(std::min<size_t>(order.size(), 4));
-  select_handles(s, order, SelectOp::Replace);
-  r.handles_moved = static_cast<long>(order.size());
-  r.vertices = s.document.character->vertex_count();
-  const std::uint64_t gesture = begin_gesture(s);
-  const double pixels = 0.15 * s.ui.canvas_height;  // amplitude of the scripted drag, in pixels
-  benchmarking_ = true;
-  glfwSwapInterval(0);
-  std::vector<double> frame_ms, deform_ms, upload_ms;
-  double previous = 0.0;
-  double last = now_ms();
-  for (int i = 1; i <= frames; ++i) {
-    const double y = pixels * std::sin(2.0 * 3.14159265358979323846 * i / 60.0);
-    const double t0 = now_ms();
-    deform_drag(s, 1, 0.0, y - previous, -1, gesture);
-    deform_ms.push_back(now_ms() - t0);
-    previous = y;
-    if (!frame()) break;
-    upload_ms.push_back(last_upload_ms_);
-    const double t = now_ms();
-    frame_ms.push_back(t - last);
-    last = t;
-  }
-  benchmarking_ = false;
-  glfwSwapInterval(options_.vsync ? 1 : 0);
-  r.frames = static_cast<int>(frame_ms.size());
-  r.median_ms = median(frame_ms);
-  r.p90_ms = percentile(frame_ms, 0.9);
-  for (double v : frame_ms) r.mean_ms += v;
-  if (!frame_ms.empty()) r.mean_ms /= static_cast<double>(frame_ms.size());
-  r.deform_ms = median(deform_ms);
-  r.upload_ms = median(upload_ms);
-  return r;
-}
-
 int Viewer::run() {
-  AppState& s = *state_;
-  if (options_.bench_frames > 0) {
-    const BenchReport r = bench(options_.bench_frames);
-    std::printf("bench: %d frames, %ld vertices, %ld handles dragged: median %.2f ms (%.1f fps), mean %.2f ms, "
-                "90%% under %.2f ms; deform %.2f ms, upload %.2f ms a frame\n",
-                r.frames, r.vertices, r.handles_moved, r.median_ms, r.median_ms > 0 ? 1000.0 / r.median_ms : 0.0,
-                r.mean_ms, r.p90_ms, r.deform_ms, r.upload_ms);
-    std::fflush(stdout);
-    return r.frames > 0 ? 0 : 1;
-  }
-  if (options_.quit_after_frames > 0) {
-    // The start-up binding finishes first (frames keep running), so the frames counted are bound.
-    while (s.ui.worker.busy() && frame()) {
-    }
-    for (int i = 0; i < options_.quit_after_frames; ++i) {
-      if (i + 1 == options_.quit_after_frames && !options_.screenshot_path.empty()) keep_window_images(true);
-      if (!frame()) break;
-    }
-    if (!options_.screenshot_path.empty()) {
-      const Status st = render::write_png(options_.screenshot_path, last_window_image_);
-      if (!st) {
-        std::cerr << "cagelab: error: " << st.message << "\n";
-        return 1;
-      }
-    }
-    for (const Message& m : s.ui.messages)
-      if (m.level == MessageLevel::Error) return 1;
-    return 0;
-  }
+  if (options_.bench_frames > 0) return run_bench(*this, options_.bench_frames);
+  if (options_.quit_after_frames > 0) return run_frames(*this, options_.quit_after_frames, options_.screenshot_path);
   while (frame()) {
   }
   return 0;

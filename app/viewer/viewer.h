@@ -27,7 +27,7 @@ struct ViewerOptions {
   std::string scene_path;  ///< a scene file (FBX, glTF) instead of the two
   std::string session_path;  ///< a session file (.cagelab) instead of all of the above
   CoordKind coords = CoordKind::MeanValue;
-  int harmonic_grid = 64;  ///< with coords Harmonic
+  CoordParams coord_params;  ///< the parameters of the coordinate types (the harmonic grid)
   std::string weights_path;  ///< weights file instead of computing
   std::string camera_path;   ///< camera file instead of framing the scene
   std::string pose_path;     ///< posed cage file: the starting pose
@@ -76,7 +76,7 @@ class Viewer {
   render::Image canvas_image(int scale, bool transparent);
   /// P / the Snapshot button: the canvas into the next free cagelab_NNNN.png of the snapshot folder.
   Status take_snapshot(std::string* written = nullptr);
-  /// Runs the benchmark's scripted drag for `frames` frames.
+  /// Runs the benchmark's scripted drag for `frames` frames (scripted_run.cpp, with --bench-frames).
   BenchReport bench(int frames);
   /// Files dropped on the window wait here until the next frame opens them.
   void drop_files(const std::vector<std::string>& paths);

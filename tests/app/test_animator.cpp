@@ -12,6 +12,7 @@
 #include "app/app_test_util.h"
 #include "app/state/commands.h"
 #include "app/io/video_export.h"
+#include "app/viewer/video_capture.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 
@@ -244,7 +245,7 @@ TEST_CASE("recording writes one PNG per frame at the fixed time step", "[app][an
   const std::string dir = cagelab_test::temp_folder("animator_record");
   s.animation.record_folder = dir;
   s.animation.record_fps = 5;
-  REQUIRE(start_recording(s));
+  REQUIRE(start_recording(s, make_canvas_frame_renderer()));
   int steps = 0;
   while (animation_job_running(s) && steps < 100) step_animation_job(s), ++steps;
   CHECK(steps == 6);

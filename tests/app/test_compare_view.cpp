@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "app/panels/panels.h"
+#include "app/viewer/compare_input.h"
 #include "app/viewer/viewer.h"
 #include "cagelab/io/write_mesh.h"
 #include "cagelab/metrics.h"

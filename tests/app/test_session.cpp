@@ -24,6 +24,7 @@
 #include "app_test_util.h"
 #include "render/canvas.h"
 #include <imgui.h>
+#include <nlohmann/json.hpp>
 
 using namespace cagelab;
 using namespace cagelab::app;
@@ -423,9 +424,8 @@ TEST_CASE("session: Save / Don't save / Cancel before New, Open and Quit", "[app
   request(s, {PendingAction::Kind::OpenFile, FileAction::None, cagelab_test::test_data("tetra.cagelab")});
   answer_save(s);
   CHECK(s.session.continue_after_save);
-  CHECK(s.ui.browser.is_open());
-  CHECK(s.ui.browser_action == FileAction::SaveSession);
-  s.ui.browser.close();
+  CHECK(s.ui.dialog_request == FileAction::SaveSession);  // the panels open it
+  s.ui.dialog_request = FileAction::None;
   s.ui.auto_bind = false;
   run_file_action(s, FileAction::SaveSession, dir + "/first.cagelab");
   CHECK(fs::exists(dir + "/first.cagelab"));
@@ -557,4 +557,26 @@ TEST_CASE("session: the viewer opens a session with its camera and keeps the doc
   answer_dont_save(s);
   CHECK_FALSE(v->frame());
   fs::remove_all(dir);
+}
+
+TEST_CASE("session: the coordinate types' parameters round-trip, and old sessions get the defaults", "[app][io]") {
+  SessionData d;
+  d.character_path = "/data/character.obj";
+  d.cage_path = "/data/cage.obj";
+  d.coords = CoordKind::Harmonic;
+  d.coord_params[cagelab::CoordParamId::Grid] = 40;
+  d.cage_pose = Eigen::MatrixXd::Identity(4, 3);
+  const std::string text = cagelab::app::session_to_json(d, "/data");
+  CHECK_THAT(text, Catch::Contains("\"grid\": 40"));
+  SessionData back;
+  REQUIRE(cagelab::app::session_from_json(text, "s.cagelab", "/data", back, false).ok);
+  CHECK(back.coords == CoordKind::Harmonic);
+  CHECK(back.coord_params.grid() == 40);
+
+  // A session written without them opens with the defaults.
+  nlohmann::json j = nlohmann::json::parse(text);
+  j.erase("coord_params");
+  SessionData old;
+  REQUIRE(cagelab::app::session_from_json(j.dump(), "old.cagelab", "/data", old, false).ok);
+  CHECK(old.coord_params == cagelab::CoordParams());
 }

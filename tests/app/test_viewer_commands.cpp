@@ -277,8 +277,8 @@ TEST_CASE("harmonic coordinates bind in the background on the chosen grid", "[ap
   s.ui.auto_bind = false;
   std::shared_ptr<Mesh> inner, outer;
   open_nested_cubes(s, inner, outer);
-  set_harmonic_grid(s, 32);
-  CHECK(s.ui.harmonic_grid == 32);
+  set_coord_param(s, cagelab::CoordParamId::Grid, 32);
+  CHECK(s.ui.coord_params.grid() == 32);
   REQUIRE(apply(s, SetCoords{CoordKind::Harmonic}));
   REQUIRE(start_compute_weights(s, {CoordKind::Harmonic}));
   wait_for_weights(s);
@@ -290,7 +290,7 @@ TEST_CASE("harmonic coordinates bind in the background on the chosen grid", "[ap
   const double coarse_error = (coarse->W() * outer->V - inner->V).rowwise().norm().maxCoeff();
   CHECK(coarse_error < 0.05 * bbox_diagonal(outer->V));
   // Another grid forgets those weights and computes new ones, since harmonic coordinates are shown.
-  set_harmonic_grid(s, 64);
+  set_coord_param(s, cagelab::CoordParamId::Grid, 64);
   CHECK(cached_binding(s, CoordKind::Harmonic) != coarse);
   wait_for_weights(s);
   const auto fine = cached_binding(s, CoordKind::Harmonic);

@@ -1,0 +1,293 @@
+// The document's commands: apply() runs one, records undo and updates what is derived from the
+// document; undo() and redo() swap in the stored documents.
+#include <cmath>
+#include <utility>
+
+#include "app/state/animation_state.h"
+#include "app/state/commands.h"
+#include "cagelab/binding.h"
+
+namespace cagelab::app {
+
+namespace {
+
+constexpr size_t kMaxUndo = 256;
+
+/// What an executed command changed, so the derived state is updated no more than needed.
+struct Change {
+  bool character = false;  ///< a different character mesh
+  bool cage = false;       ///< a different cage mesh (topology may differ)
+  bool rest_cage_moved = false;  ///< the rest cage's positions changed (cage editing), same topology
+  bool coords = false;
+  bool pose_all = false;
+  bool animation = false;  ///< the keyframe track
+  std::vector<int> moved;  ///< handles whose pose changed
+};
+
+bool pose_editable(const AppState& s) {
+  return s.has_cage() && !s.ui.cage_locked && s.document.cage_pose.rows() == s.document.cage->vertex_count();
+}
+
+/// Applies new positions to `handles` of the pose. With coordinates None the rest cage follows
+/// (cage editing).
+void move_pose(AppState& s, const std::vector<int>& handles, const Eigen::MatrixXd& P, Change& ch) {
+  Document& d = s.document;
+  if (d.coords == CoordKind::None) {
+    auto edited = std::make_shared<Mesh>(*d.cage);
+    for (size_t i = 0; i < handles.size(); ++i) {
+      const int h = handles[i];
+      edited->V.row(h) += P.row(static_cast<long>(i)) - d.cage_pose.row(h);
+    }
+    d.cage = std::move(edited);
+    ch.rest_cage_moved = true;
+  }
+  for (size_t i = 0; i < handles.size(); ++i) d.cage_pose.row(handles[i]) = P.row(static_cast<long>(i));
+  ch.moved = handles;
+}
+
+Eigen::MatrixXd selected_positions(const AppState& s, const std::vector<int>& sel) {
+  Eigen::MatrixXd P(static_cast<long>(sel.size()), 3);
+  for (size_t i = 0; i < sel.size(); ++i) P.row(static_cast<long>(i)) = s.document.cage_pose.row(sel[i]);
+  return P;
+}
+
+}  // namespace
+
+Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::Matrix3d& M) {
+  const Eigen::RowVector3d c = P.colwise().mean();
+  return ((P.rowwise() - c) * M.transpose()).rowwise() + c;
+}
+
+namespace {
+
+/// Maps the selected handles' positions by p -> centre + M (p - centre).
+bool transform_selection(AppState& s, const Eigen::Matrix3d& M, Change& ch) {
+  if (!pose_editable(s)) return false;
+  const std::vector<int> sel = selected_handles(s);
+  if (sel.empty()) return false;
+  const Eigen::MatrixXd P = transform_about_centroid(selected_positions(s, sel), M);
+  if (!P.allFinite()) return false;
+  move_pose(s, sel, P, ch);
+  return true;
+}
+
+struct Executor {
+  AppState& s;
+  Change& ch;
+
+  bool operator()(const TranslateSelection& c) {
+    if (!pose_editable(s) || !c.d.allFinite()) return false;
+    const std::vector<int> sel = selected_handles(s);
+    if (sel.empty()) return false;
+    Eigen::MatrixXd P = selected_positions(s, sel);
+    P.rowwise() += c.d;
+    move_pose(s, sel, P, ch);
+    return true;
+  }
+  bool operator()(const RotateSelection& c) {
+    if (!std::isfinite(c.angle) || !c.axis.allFinite() || c.axis.norm() == 0.0) return false;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(c.angle, c.axis.normalized()).toRotationMatrix();
+    return transform_selection(s, R, ch);
+  }
+  bool operator()(const ScaleSelection& c) {
+    if (!std::isfinite(c.factor) || c.factor <= 0.0 || !c.axis.allFinite()) return false;
+    Eigen::Matrix3d M = Eigen::Matrix3d::Identity() * c.factor;
+    if (c.axis.norm() > 0.0) {
+      const Eigen::Vector3d a = c.axis.normalized();
+      M = Eigen::Matrix3d::Identity() + (c.factor - 1.0) * a * a.transpose();
+    }
+    return transform_selection(s, M, ch);
+  }
+  bool operator()(const SetHandlePositions& c) {
+    if (!pose_editable(s) || c.handles.empty()) return false;
+    if (c.positions.rows() != static_cast<long>(c.handles.size()) || c.positions.cols() != 3 ||
+        !c.positions.allFinite())
+      return false;
+    for (int h : c.handles)
+      if (h < 0 || h >= s.cage_vertex_count()) return false;
+    move_pose(s, c.handles, c.positions, ch);
+    return true;
+  }
+  bool operator()(const SetCagePose& c) {
+    if (!pose_editable(s) || c.pose.rows() != s.cage_vertex_count() || c.pose.cols() != 3 || !c.pose.allFinite())
+      return false;
+    std::vector<int> all(static_cast<size_t>(c.pose.rows()));
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    move_pose(s, all, c.pose, ch);
+    ch.moved.clear();
+    ch.pose_all = true;
+    return true;
+  }
+  bool operator()(const ResetPose&) {
+    if (!pose_editable(s)) return false;
+    if (s.document.cage_pose == s.document.cage->V) return false;
+    s.document.cage_pose = s.document.cage->V;
+    ch.pose_all = true;
+    return true;
+  }
+  bool operator()(const SetCoords& c) {
+    if (s.document.coords == c.kind) return false;
+    s.document.coords = c.kind;
+    ch.coords = true;
+    return true;
+  }
+  bool operator()(const ReplaceCharacter& c) {
+    if (!c.mesh || c.mesh->empty()) return false;
+    s.document.character = c.mesh;
+    s.document.character_path = c.path;
+    ch.character = true;
+    return true;
+  }
+  bool operator()(const ReplaceCage& c) {
+    if (!c.mesh || c.mesh->empty()) return false;
+    s.document.cage = c.mesh;
+    s.document.cage_path = c.path;
+    s.document.cage_pose = c.mesh->V;
+    ch.cage = true;
+    return true;
+  }
+  bool operator()(const ReplaceScene& c) {
+    if (!c.character || c.character->empty() || !c.cage || c.cage->empty()) return false;
+    s.document.character = c.character;
+    s.document.character_path = c.character_path;
+    s.document.cage = c.cage;
+    s.document.cage_path = c.cage_path;
+    s.document.cage_pose = c.cage->V;
+    ch.character = ch.cage = true;
+    return true;
+  }
+  bool operator()(const ReplaceDocument& c) {
+    const Document& d = c.document;
+    const bool empty = !d.character && !d.cage;
+    if (!empty) {
+      if (!d.character || d.character->empty() || !d.cage || d.cage->empty()) return false;
+      if (d.cage_pose.rows() != d.cage->vertex_count() || d.cage_pose.cols() != 3 || !d.cage_pose.allFinite())
+        return false;
+    }
+    s.document = d;
+    if (empty) s.document.cage_pose.resize(0, 3);
+    ch.character = ch.cage = true;
+    ch.animation = true;
+    return true;
+  }
+  bool operator()(const FlipCageOrientation&) {
+    if (!s.has_cage()) return false;
+    auto flipped = std::make_shared<Mesh>(*s.document.cage);
+    flip_orientation(*flipped);
+    s.document.cage = std::move(flipped);
+    ch.cage = true;
+    return true;
+  }
+  bool operator()(const SetAnimation& c) {
+    if (!c.track || c.track == s.document.track) return false;
+    s.document.track = c.track;
+    ch.animation = true;
+    return true;
+  }
+};
+
+void update_after(AppState& s, const Change& ch) {
+  if (ch.animation) follow_animation_track(s);
+  if (ch.cage || ch.character) {
+    refresh_scene(s);
+    return;
+  }
+  if (ch.rest_cage_moved) {
+    // Cage editing: same topology, new rest positions; no binding applies to the edited cage.
+    s.scene.cage_diagonal = bbox_diagonal(s.document.cage->V);
+    s.scene.vertices_outside = -1;
+    ++s.revisions.cage_pose;
+    if (s.scene.binding) rebuild_pose(s);
+    return;
+  }
+  if (ch.coords) {
+    rebuild_pose(s);
+    return;
+  }
+  if (ch.pose_all || !ch.moved.empty()) {
+    ++s.revisions.cage_pose;
+    if (s.scene.posed) {
+      if (ch.pose_all) s.scene.posed->set_pose(s.document.cage_pose);
+      else
+        s.scene.posed->move_handles(ch.moved, s.document.cage_pose);
+      ++s.revisions.character_pose;
+    }
+  }
+}
+
+}  // namespace
+
+bool apply(AppState& s, const Command& c, std::uint64_t gesture) {
+  Document before = s.document;
+  Change ch;
+  if (!std::visit(Executor{s, ch}, c)) {
+    s.document = std::move(before);  // executors may have touched nothing, but be certain
+    return false;
+  }
+  const bool merge = gesture != 0 && !s.undo_stack.empty() && s.undo_stack.back().gesture == gesture;
+  if (!merge) {
+    s.undo_stack.push_back({std::move(before), gesture});
+    if (s.undo_stack.size() > kMaxUndo) s.undo_stack.erase(s.undo_stack.begin());
+  }
+  s.redo_stack.clear();
+  s.dirty = true;
+  ++s.document_revision;
+  update_after(s, ch);
+  return true;
+}
+
+namespace {
+
+/// Swaps in a stored document and updates what differs.
+void restore(AppState& s, Document d) {
+  const bool character_changed = d.character != s.document.character;
+  const bool cage_changed = d.cage != s.document.cage;
+  const bool track_changed = d.track != s.document.track;
+  const bool pose_changed = d.coords != s.document.coords || d.cage_pose.rows() != s.document.cage_pose.rows() ||
+                            d.cage_pose.cols() != s.document.cage_pose.cols() || d.cage_pose != s.document.cage_pose;
+  const bool topology_changed =
+      !d.cage || !s.document.cage || d.cage->F.size() != s.document.cage->F.size() ||
+      d.cage->vertex_count() != s.document.cage->vertex_count() || d.cage->F != s.document.cage->F;
+  s.document = std::move(d);
+  ++s.document_revision;
+  s.dirty = true;
+  if (track_changed) follow_animation_track(s);
+  if (!character_changed && !cage_changed && !pose_changed) return;  // a keyframe edit alone
+  if (character_changed || (cage_changed && topology_changed)) {
+    refresh_scene(s);
+    return;
+  }
+  if (cage_changed) {
+    s.scene.cage_report = check_cage(*s.document.cage);
+    s.scene.cage_diagonal = bbox_diagonal(s.document.cage->V);
+    s.scene.vertices_outside = -1;
+  }
+  ++s.revisions.cage_pose;
+  rebuild_pose(s);
+}
+
+}  // namespace
+
+bool undo(AppState& s) {
+  if (s.undo_stack.empty()) return false;
+  UndoEntry e = std::move(s.undo_stack.back());
+  s.undo_stack.pop_back();
+  s.redo_stack.push_back({s.document, 0});
+  restore(s, std::move(e.before));
+  return true;
+}
+
+bool redo(AppState& s) {
+  if (s.redo_stack.empty()) return false;
+  UndoEntry e = std::move(s.redo_stack.back());
+  s.redo_stack.pop_back();
+  s.undo_stack.push_back({s.document, 0});
+  restore(s, std::move(e.before));
+  return true;
+}
+
+bool can_undo(const AppState& s) { return !s.undo_stack.empty(); }
+bool can_redo(const AppState& s) { return !s.redo_stack.empty(); }
+std::uint64_t begin_gesture(AppState& s) { return s.ui.next_gesture++; }
+
+}  // namespace cagelab::app
