@@ -7,7 +7,6 @@
 #include "app/state/animation_state.h"
 #include "app/state/commands.h"
 #include "app/panels/panels.h"
-#include "app/cli/options.h"
 #include "app/state/session.h"
 
 namespace cagelab::app {

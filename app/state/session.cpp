@@ -10,7 +10,6 @@
 #include "app/state/animation_state.h"
 #include "app/state/commands.h"
 #include "app/io/scene_import.h"
-#include "app/cli/options.h"
 #include "cagelab/io/atomic_write.h"
 #include "cagelab/io/read_mesh.h"
 
@@ -95,11 +94,10 @@ Status apply_session(AppState& s, const SessionData& d, const std::string& name)
   Document doc;
   Status st;
   if (!d.scene_path.empty()) {
-    SceneInput in;
-    in.fbx = d.scene_path;
-    in.fbx_character = d.scene_character;
-    in.fbx_cage = d.scene_cage;
-    st = read_scene_input(in, *character, *cage);
+    SceneChoice choice;
+    choice.character = d.scene_character;
+    choice.cage = d.scene_cage;
+    st = import_scene(d.scene_path, *character, *cage, choice);
     doc.character_path = scene_entry_path(d.scene_path, d.scene_character, "Character");
     doc.cage_path = scene_entry_path(d.scene_path, d.scene_cage, "Cage");
   } else {
