@@ -1,11 +1,11 @@
 #pragma once
 /// Large weight matrices that are cheap to fill the first time.
 ///
-/// Touching fresh memory costs one page fault per 4 KB page: 1.3–2.2 s for the 800 MB of a
-/// 200k-vertex × 500-handle binding on a virtual machine. Asking the kernel for transparent huge pages
-/// (2 MB) before the first touch cuts that to a few tens of milliseconds (40 ms measured), as long as
-/// the host still backs the memory; memory a virtual machine has handed back to its host costs the
-/// host's own faults at first touch (0.7–0.9 s per 800 MB measured), which no page size avoids.
+/// Touching fresh memory costs one page fault per 4 KB page, which for a large binding adds up to
+/// seconds. Asking the kernel for transparent huge pages (2 MB) before the first touch cuts that by
+/// orders of magnitude, as long as the host still backs the memory; memory a virtual machine has handed
+/// back to its host costs the host's own faults at first touch, which no page size avoids (the README
+/// and cagelab-bench give the figures).
 /// Eigen allocates such large blocks with malloc, not initialised, so the 2 MB-aligned interior of a
 /// block can be advised before anything is written to it (advising pages already in use is harmless).
 #include <Eigen/Core>
