@@ -168,6 +168,8 @@ int run_compare(const CompareArgs& a) {
     if (!s) return fail(s);
   }
 
+  // The pair's warnings once, not once per type.
+  print_warnings(binding_warnings(character, cage, a.scene.cage_name(), true, a.bind.threads));
   const double diag = bbox_diagonal(character.V);
   std::vector<CompareRow> rows;
   Eigen::MatrixXd first_posed;
@@ -177,7 +179,7 @@ int run_compare(const CompareArgs& a) {
     Eigen::MatrixXd rest, posed;
     Binding b;
     auto t0 = std::chrono::steady_clock::now();
-    s = bind_for_command(a.bind, kind, character, cage, a.scene.cage_name(), b);
+    s = compute_for_command(a.bind, kind, character, cage, b);
     row.bind_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!s) return fail_message(std::string(coord_kind_name(kind)) + ": " + s.message);
     row.weight_bytes = static_cast<long long>(b.W().size() + b.Psi().size()) * static_cast<long long>(sizeof(double));

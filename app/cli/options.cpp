@@ -131,11 +131,32 @@ Status parse_coords_list(const std::string& list, std::vector<CoordKind>& kinds)
   return Status::success();
 }
 
+Status binding_warnings(const Mesh& character, const Mesh& cage, const std::string& cage_name, bool outside,
+                        int threads) {
+  Status s;
+  if (!check_cage(cage).closed) s.warnings.push_back(cage_name + ": the cage is not closed; coordinates may be wrong");
+  const long n = outside ? count_outside(character.V, cage, nullptr, threads) : 0;
+  if (n > 0)
+    s.warnings.push_back(cage_name + ": " + std::to_string(n) + " of " + std::to_string(character.vertex_count()) +
+                         " character vertices lie outside the cage");
+  return s;
+}
+
+Status compute_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage,
+                           Binding& out) {
+  BindOptions opt;
+  opt.threads = in.threads;
+  opt.params = in.params;
+  return compute_binding(character, cage, kind, out, stderr_progress(std::string("binding ") + coord_kind_label(kind)),
+                         opt);
+}
+
 Status bind_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage,
                         const std::string& cage_name, Binding& out) {
-  Status s;
-  const CageReport report = check_cage(cage);
-  if (!report.closed) s.warnings.push_back(cage_name + ": the cage is not closed; coordinates may be wrong");
+  if (in.weights.empty() && kind == CoordKind::None)
+    return Status::error("--coords: give " + coord_tokens() + " or --weights W.txt");
+  // Read weights were computed elsewhere: only the cage's own check applies to them.
+  Status s = binding_warnings(character, cage, cage_name, in.weights.empty(), in.threads);
   if (!in.weights.empty()) {
     WeightsFile wf;
     // --coords, when given, says which type the file holds; otherwise its shape does.
@@ -147,16 +168,7 @@ Status bind_for_command(const BindInput& in, CoordKind kind, const Mesh& charact
     if (!r) return Status::error(in.weights + ": " + r.message);
     return s;
   }
-  if (kind == CoordKind::None) return Status::error("--coords: give " + coord_tokens() + " or --weights W.txt");
-  const long outside = count_outside(character.V, cage, nullptr, in.threads);
-  if (outside > 0)
-    s.warnings.push_back(cage_name + ": " + std::to_string(outside) + " of " + std::to_string(character.vertex_count()) +
-                         " character vertices lie outside the cage");
-  BindOptions opt;
-  opt.threads = in.threads;
-  opt.params = in.params;
-  Status r = compute_binding(character, cage, kind, out, stderr_progress(std::string("binding ") + coord_kind_label(kind)),
-                             opt);
+  Status r = compute_for_command(in, kind, character, cage, out);
   if (!r) return r;
   s.warnings.insert(s.warnings.end(), r.warnings.begin(), r.warnings.end());
   return s;

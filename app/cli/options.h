@@ -79,6 +79,16 @@ Status parse_coords_option(const std::string& token, CoordKind& kind, bool allow
 /// repeated type.
 Status parse_coords_list(const std::string& list, std::vector<CoordKind>& kinds);
 
+/// Warnings about a pair before binding it: an open cage and, with `outside`, character vertices
+/// outside the cage (named by `cage_name`).
+Status binding_warnings(const Mesh& character, const Mesh& cage, const std::string& cage_name, bool outside,
+                        int threads);
+
+/// Computes the coordinates of `kind` with `in.params` on `in.threads` threads, with progress on stderr
+/// (no warnings about the pair: see binding_warnings).
+Status compute_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage,
+                           Binding& out);
+
 /// Binds the character to the cage for a command: reads `in.weights` (whose shape must fit the cage;
 /// --coords, when given, names its type), or computes the coordinates of `kind` with `in.params` on
 /// `in.threads` threads, with progress on stderr. Warnings (an open cage, vertices outside it) come
