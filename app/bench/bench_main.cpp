@@ -290,9 +290,9 @@ void bench_files_and_checks(const Scene& s, long rows, long cols, int threads) {
   std::printf("  outside-the-cage check (generalized winding number), %s: %.3f s (%ld outside)\n", s.name.c_str(), tc, outside);
 }
 
-/// One scene, both kinds: bind (cold and warm), deformation and drag timings, with targets.
-void bench_scene(const Scene& s, int threads, int repeat, bool targets_in, bool quick) {
-  bool targets = targets_in;
+/// One scene, every type of the table: bind (cold and warm), deformation and drag timings, with the
+/// targets of the closed-form kernels.
+void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, bool quick) {
   const long nv = s.character.vertex_count(), nc = s.cage.vertex_count(), nf = s.cage.face_count();
   std::printf("\n%s: %ld vertices, cage %ld vertices / %ld faces, %d threads\n", s.name.c_str(), nv, nc, nf, threads);
   for (const CoordType& type : coord_types()) {
@@ -304,7 +304,7 @@ void bench_scene(const Scene& s, int threads, int repeat, bool targets_in, bool 
     }
     // Targets of the closed-form kernels on this machine; the grid types have none.
     const bool mvc = kind == CoordKind::MeanValue;
-    targets = targets_in && (kind == CoordKind::MeanValue || kind == CoordKind::Green);
+    const bool targets = with_targets && (kind == CoordKind::MeanValue || kind == CoordKind::Green);
     Binding b;
     const BindTimes t = time_bind(s.character, s.cage, kind, threads, type.on_grid ? (quick ? 1 : 2) : repeat, &b);
     if (!t.status) {
