@@ -12,6 +12,12 @@ set(CAGELAB_TEST_DEFS CAGELAB_SHARED_DATA="${CAGELAB_SHARED_DATA}"
 # links only the core) and cagelab_app_tests (tests/app, links the app library). ctest still runs every
 # test file on its own, through the tag Catch gives each test from its file name ("[#test_read_obj]").
 set(CAGELAB_TEST_PCH <catch2/catch.hpp> <Eigen/Dense> <string> <vector>)
+# Test cases tagged [heavy] (whole real datasets through slow pipelines) run in the optimised build
+# only; under the sanitizers the same code paths are covered by the smaller cases.
+set(CAGELAB_TEST_FILTER_EXTRA "")
+if(CAGELAB_SANITIZE)
+  set(CAGELAB_TEST_FILTER_EXTRA "~[heavy]")
+endif()
 macro(cagelab_test_executable name sources prefix)
   add_executable(${name} ${sources})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -20,7 +26,7 @@ macro(cagelab_test_executable name sources prefix)
   set_target_properties(${name} PROPERTIES UNITY_BUILD ${CAGELAB_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 5)
   foreach(src ${sources})
     get_filename_component(test ${src} NAME_WE)
-    add_test(NAME ${prefix}_${test} COMMAND ${name} "[#${test}]" --filenames-as-tags --warn NoAssertions)
+    add_test(NAME ${prefix}_${test} COMMAND ${name} "[#${test}]${CAGELAB_TEST_FILTER_EXTRA}" --filenames-as-tags --warn NoAssertions)
     # A file whose tag matches nothing would otherwise pass with no test run. A test case that cannot run
     # here (CAGELAB_SKIP in test_skip.h) makes the run exit 77 when nothing failed: the file shows as skipped.
     set_tests_properties(${prefix}_${test} PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched"

@@ -295,7 +295,7 @@ TEST_CASE("generate_cage: the bundled character", "[cage_gen]") {
   gen_require_valid(character, 150, "assets/character.obj");
 }
 
-TEST_CASE("generate_cage: every character of the shared data", "[cage_gen][slow]") {
+TEST_CASE("generate_cage: every character of the shared data", "[cage_gen][slow][heavy]") {
   if (!cagelab_test::have_shared_data()) CAGELAB_SKIP("no shared data at " << CAGELAB_SHARED_DATA);
   const std::vector<std::string> characters = {"arm/arm.obj", "manhead/ManHead.obj", "ogre/Ogre.obj",
                                                "spikybox/SpikyBox.obj"};

@@ -31,14 +31,20 @@ struct StreamScene {
   Mesh character, cage;
 };
 
-/// The test models: the bundled character and cage (36k vertices: many blocks and a partial last one),
-/// and generated cages with points inside, on them and outside (a few blocks of the small size).
-std::vector<StreamScene> stream_scenes() {
+/// The test models: every `stride`-th vertex of the bundled character in its cage (more than four
+/// blocks of `block` rows, a partial last one), and generated cages with points inside, on them and
+/// outside (a few blocks of the small size).
+std::vector<StreamScene> stream_scenes(long stride = 4, long block = kStreamBlock) {
   std::vector<StreamScene> out;
   StreamScene assets;
   assets.name = "assets";
-  REQUIRE(read_mesh(std::string(CAGELAB_ASSETS) + "/character.obj", assets.character));
+  Mesh whole;
+  REQUIRE(read_mesh(std::string(CAGELAB_ASSETS) + "/character.obj", whole));
   REQUIRE(read_mesh(std::string(CAGELAB_ASSETS) + "/cage.obj", assets.cage));
+  assets.character.V.resize((whole.V.rows() + stride - 1) / stride, 3);
+  for (Eigen::Index i = 0; i < assets.character.V.rows(); ++i) assets.character.V.row(i) = whole.V.row(stride * i);
+  assets.character.F = whole.F.topRows(1);
+  REQUIRE(assets.character.V.rows() > 4 * block);
   out.push_back(std::move(assets));
   for (const auto& c : cagelab_test::cages()) {
     StreamScene s;
@@ -98,7 +104,8 @@ TEST_CASE("deform_streaming equals bind and deform bit for bit for every type", 
 TEST_CASE("write_weights_streaming writes today's weights file byte for byte", "[io][coords]") {
   const BindOptions options = stream_test_options();
   cagelab_test::TempDir dir;
-  for (const StreamScene& scene : stream_scenes()) {
+  // The file is written in blocks of kStreamBlock / 4 rows.
+  for (const StreamScene& scene : stream_scenes(16, kStreamBlock / 4)) {
     for (const CoordType& t : coord_types()) {
       INFO(scene.name << ", " << t.token);
       Binding b;
@@ -124,7 +131,7 @@ TEST_CASE("a cancelled or failed streamed run leaves no output", "[io][deform]")
     for (const bool existing : {false, true}) {
       if (existing) REQUIRE(write_file_atomically(out, std::string("old\n")));
       std::atomic<int> calls{0};
-      const Progress cancel_soon = [&](double) { return ++calls < 3; };
+      const Progress cancel_soon = [&](double) { return ++calls < 2; };
       const Status s = write_weights_streaming(out, scene.character, scene.cage, t.kind, cancel_soon, options);
       REQUIRE_FALSE(s);
       CHECK(s.message == "cancelled");
@@ -169,7 +176,7 @@ TEST_CASE("a cancelled or failed streamed run leaves no output", "[io][deform]")
       scene.character, scene.cage, CoordKind::MeanValue,
       [&](long r0, long, const Binding&, int) {
         ++blocks;
-        return r0 >= 4 * kStreamBlock ? Status::error("block failed") : Status::success();
+        return r0 >= 2 * kStreamBlock ? Status::error("block failed") : Status::success();
       },
       {}, options);
   CHECK(s.message == "block failed");
