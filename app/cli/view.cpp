@@ -53,8 +53,12 @@ int start_viewer(const ViewerCli& o, bool default_scene) {
   } else if (!o.scene.fbx.empty()) {
     v.scene_path = o.scene.fbx;
   } else {
-    if (o.scene.mesh.empty() || o.scene.cage.empty()) {
-      std::cerr << "cagelab view: give --mesh and --cage (or --fbx)\n";
+    if (o.scene.mesh.empty()) {
+      std::cerr << "cagelab view: give --mesh (and --cage, or generate one in the Cage panel), or --fbx\n";
+      return 2;
+    }
+    if (o.scene.cage.empty() && (!o.bind.weights.empty() || !o.pose.empty())) {
+      std::cerr << "cagelab view: --weights and --pose need --cage\n";
       return 2;
     }
     v.character_path = o.scene.mesh;

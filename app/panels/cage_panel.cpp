@@ -19,6 +19,46 @@ void yes_no(const char* what, bool good, const char* good_text, const char* bad_
     ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.4f, 1), "%s", bad_text);
 }
 
+/// Generate cage…: the target count, the offset and the resolution, then a background run with
+/// progress and Cancel (cage_gen_state.h).
+void draw_generate_cage(AppState& s) {
+  CageGenUi& g = s.ui.cage_gen;
+  const bool running = g.task.busy();
+  ImGui::BeginDisabled(!s.has_character() && !running);
+  if (ImGui::Button("Generate cage...")) g.open = !g.open;
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Builds a closed cage around the character, checked to enclose it, and binds it");
+  ImGui::EndDisabled();
+  // Open by itself for a character without a cage: the way to pose it.
+  if (!(g.open || running || !s.has_cage()) || (!s.has_character() && !running)) return;
+  ImGui::Indent();
+  ImGui::BeginDisabled(running);
+  const float width = ImGui::GetFontSize() * 8.0f;
+  ImGui::SetNextItemWidth(width);
+  if (ImGui::SliderInt("Vertices##gen", &g.vertices, 20, 2000, "%d", ImGuiSliderFlags_Logarithmic))
+    g.vertices = std::max<int>(g.vertices, static_cast<int>(kMinCageVertices));
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Target vertex count: the cage lands within 25%% of it");
+  ImGui::SetNextItemWidth(width);
+  if (ImGui::SliderFloat("Offset##gen", &g.offset_percent, 0.05f, 10.0f, "%.2f %% diag", ImGuiSliderFlags_Logarithmic))
+    g.offset_percent = std::clamp(g.offset_percent, 0.01f, 25.0f);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Smallest distance from the cage to the character");
+  ImGui::SetNextItemWidth(width);
+  if (ImGui::SliderInt("Voxels##gen", &g.resolution, 0, 512, g.resolution == 0 ? "auto" : "%d"))
+    if (g.resolution > 0) g.resolution = std::max(g.resolution, 16);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Voxels on the character's longest side (auto: from the target count); finer keeps thin parts apart");
+  if (ImGui::Button("Generate")) start_generate_cage(s);
+  ImGui::EndDisabled();
+  if (running) {
+    char overlay[48];
+    snprintf(overlay, sizeof overlay, "cage %.0f%%", 100.0 * g.task.progress());
+    ImGui::ProgressBar(static_cast<float>(g.task.progress()), ImVec2(-ImGui::GetFontSize() * 5.0f, 0), overlay);
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel##gen")) cancel_generate_cage(s);
+  }
+  ImGui::Unindent();
+}
+
 }  // namespace
 
 void draw_cage_panel(AppState& s) {
@@ -35,7 +75,7 @@ void draw_cage_panel(AppState& s) {
     else
       ImGui::Text("%ld vertices, %ld triangles", cage.vertex_count(), cage.face_count());
   } else {
-    ImGui::TextDisabled("No cage: load a closed triangle mesh");
+    ImGui::TextDisabled("No cage: load one, or generate one around the character");
   }
   if (ImGui::Button("Load...")) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCage});
   ImGui::SameLine();
@@ -45,6 +85,7 @@ void draw_cage_panel(AppState& s) {
   ImGui::SameLine();
   if (ImGui::Button("Rest pose")) apply(s, ResetPose{});
   ImGui::EndDisabled();
+  draw_generate_cage(s);
 
   ImGui::Checkbox("Draw", &r.draw_cage);
   ImGui::SameLine();

@@ -61,6 +61,8 @@ void draw_character_panel(AppState& s) {
       ImGui::TextDisabled("Not deformed (No coords)");
     else if (s.ui.worker.busy())
       ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1), "Binding... %.0f%%", 100.0 * s.ui.worker.progress());
+    else if (!s.has_cage())
+      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.4f, 1), "No cage: load or generate one in the Cage panel");
     else
       ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.4f, 1), "Not bound: Compute Weights in the Cage panel");
   } else {

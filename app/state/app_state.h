@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "app/state/animation_state.h"
+#include "app/state/cage_gen_state.h"
 #include "app/state/fbx_importer_state.h"
 #include "app/state/compare_view.h"
 #include "app/panels/file_browser.h"
@@ -205,6 +206,7 @@ struct UiState {
   WeightsWorker worker;
   std::vector<CoordKind> worker_kinds;  ///< what the running job computes
   bool auto_bind = true;  ///< bind in the background after loading a character or a cage
+  CageGenUi cage_gen;     ///< Generate cage… (cage_gen_state.h)
 
   // Snapshots
   SnapshotSettings snapshot;

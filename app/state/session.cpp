@@ -12,6 +12,7 @@
 #include "app/io/scene_import.h"
 #include "cagelab/io/atomic_write.h"
 #include "cagelab/io/read_mesh.h"
+#include "cagelab/io/write_mesh.h"
 
 namespace cagelab::app {
 
@@ -187,6 +188,23 @@ Status read_and_apply(AppState& s, const std::string& path, SessionData& d) {
   return st;
 }
 
+/// A generated cage lives in the state folder (cage_gen_state.h): a saved session gets its own copy
+/// beside it, in a file no other holds, and the document refers to that copy from now on.
+Status keep_generated_cage(AppState& s, const std::string& session_path) {
+  if (!s.has_cage() || !is_generated_cage_path(s, s.document.cage_path)) return Status::success();
+  const fs::path folder = fs::path(session_path).parent_path();
+  const std::string stem = fs::path(session_path).stem().string();
+  fs::path copy;
+  for (int k = 1;; ++k) {
+    copy = folder / (stem + "-generated-cage" + (k > 1 ? "-" + std::to_string(k) : std::string()) + ".obj");
+    std::error_code ec;
+    if (!fs::exists(copy, ec)) break;
+  }
+  const Status st = write_mesh(copy.string(), *s.document.cage);
+  if (st) s.document.cage_path = copy.string();
+  return st;
+}
+
 /// The document is now what `path` holds: clean, titled by it, listed in the recent files.
 void now_in_file(AppState& s, const std::string& path) {
   s.session.path = path;
@@ -212,7 +230,8 @@ bool open_session(AppState& s, const std::string& path) {
 
 bool save_session(AppState& s, const std::string& path) {
   SessionData d;
-  Status st = session_from_state(s, d);
+  Status st = keep_generated_cage(s, path);
+  if (st) st = session_from_state(s, d);
   if (st) st = write_session_file(path, d);
   if (!st) {
     report_error(s, st.message);

@@ -7,19 +7,11 @@
 
 namespace cagelab::app {
 
-WeightsWorker::~WeightsWorker() {
-  cancel();
-  wait();
-}
-
 bool WeightsWorker::start(BindJob job) {
-  join_if_done();
-  if (busy_.load() || thread_.joinable()) return false;
-  cancel_.store(false);
-  progress_.store(0.0);
-  busy_.store(true);
+  task_.take_finished();  // an ended job's results stay for take_results()
+  if (task_.busy()) return false;
   current_kind_.store(static_cast<int>(job.kinds.empty() ? CoordKind::None : job.kinds.front()));
-  thread_ = std::thread([this, job = std::move(job)] {
+  return task_.start([this, job = std::move(job)](const Progress& whole) {
     const double n = static_cast<double>(std::max<size_t>(job.kinds.size(), 1));
     for (size_t i = 0; i < job.kinds.size(); ++i) {
       const CoordKind kind = job.kinds[i];
@@ -28,14 +20,13 @@ bool WeightsWorker::start(BindJob job) {
       r.character = job.character;
       r.cage = job.cage;
       r.kind = kind;
-      if (cancel_.load()) {
+      if (task_.cancel_requested()) {
         r.status = Status::error("cancelled");
       } else {
         const auto t0 = std::chrono::steady_clock::now();
         auto binding = std::make_shared<Binding>();
-        const Progress progress = [this, i, n](double f) {
-          progress_.store((static_cast<double>(i) + std::clamp(f, 0.0, 1.0)) / n);
-          return !cancel_.load();
+        const Progress progress = [&whole, i, n](double f) {
+          return whole((static_cast<double>(i) + std::clamp(f, 0.0, 1.0)) / n);
         };
         try {
           BindOptions options;
@@ -48,30 +39,20 @@ bool WeightsWorker::start(BindJob job) {
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (r.status) r.binding = std::move(binding);
       }
-      progress_.store(static_cast<double>(i + 1) / n);
+      whole(static_cast<double>(i + 1) / n);
       std::lock_guard<std::mutex> lock(mutex_);
       results_.push_back(std::move(r));
     }
     current_kind_.store(static_cast<int>(CoordKind::None));
-    busy_.store(false);
   });
-  return true;
-}
-
-void WeightsWorker::join_if_done() {
-  if (thread_.joinable() && !busy_.load()) thread_.join();
 }
 
 std::vector<BindResult> WeightsWorker::take_results() {
-  join_if_done();
+  task_.take_finished();
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<BindResult> out;
   out.swap(results_);
   return out;
-}
-
-void WeightsWorker::wait() {
-  if (thread_.joinable()) thread_.join();
 }
 
 }  // namespace cagelab::app

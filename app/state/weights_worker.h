@@ -5,8 +5,9 @@
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "app/state/background_task.h"
 
 #include "cagelab/coord_types.h"
 #include "cagelab/mesh.h"
@@ -37,34 +38,25 @@ struct BindResult {
 
 class WeightsWorker {
  public:
-  WeightsWorker() = default;
-  WeightsWorker(const WeightsWorker&) = delete;
-  WeightsWorker& operator=(const WeightsWorker&) = delete;
-  ~WeightsWorker();  ///< cancels a running job and waits for it
-
   /// Starts a job; false (and nothing happens) while another one runs.
   bool start(BindJob job);
-  bool busy() const { return busy_.load(); }
+  bool busy() const { return task_.busy(); }
   /// Fraction of the whole job done, in [0, 1].
-  double progress() const { return progress_.load(); }
+  double progress() const { return task_.progress(); }
   /// The kind being computed now (None when idle).
   CoordKind current_kind() const { return static_cast<CoordKind>(current_kind_.load()); }
   /// Asks the running job to stop soon; its remaining kinds are reported as cancelled.
-  void cancel() { cancel_.store(true); }
+  void cancel() { task_.cancel(); }
   /// Results finished since the last call, in completion order (call from the UI thread).
   std::vector<BindResult> take_results();
   /// Blocks until the running job (if any) has finished.
-  void wait();
+  void wait() { task_.wait(); }
 
  private:
-  void join_if_done();
-  std::thread thread_;
-  std::atomic<bool> busy_{false};
-  std::atomic<bool> cancel_{false};
-  std::atomic<double> progress_{0.0};
   std::atomic<int> current_kind_{0};
   std::mutex mutex_;
   std::vector<BindResult> results_;
+  BackgroundTask task_;  ///< last: cancelled and joined before what its job writes is destroyed
 };
 
 }  // namespace cagelab::app

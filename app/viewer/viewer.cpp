@@ -165,6 +165,8 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
     loaded = s.has_character();
   } else if (!options.character_path.empty() && !options.cage_path.empty()) {
     loaded = load_scene(s, options.character_path, options.cage_path);
+  } else if (!options.character_path.empty()) {  // a character alone: Generate cage… makes its cage
+    load_character(s, options.character_path);
   }
   s.ui.auto_bind = auto_bind;
   const bool from_session = !options.session_path.empty();
@@ -185,6 +187,8 @@ Viewer::~Viewer() {
   if (state_) {
     state_->ui.worker.cancel();
     state_->ui.worker.wait();
+    state_->ui.cage_gen.task.cancel();
+    state_->ui.cage_gen.task.wait();
     note_clean_exit(*state_);
     if (options_.use_config && !config_folder_.empty()) {
       const Status st = save_settings(config_folder_, *state_);
@@ -459,7 +463,7 @@ bool Viewer::frame() {
   AppState& s = *state_;
   glfwMakeContextCurrent(window_);
   // Sleep between events only when nothing moves on its own (binding, drags, playback, recording).
-  const bool busy = s.ui.worker.busy() || s.ui.drag.active || options_.quit_after_frames > 0 || benchmarking_ ||
+  const bool busy = s.ui.worker.busy() || s.ui.cage_gen.task.busy() || s.ui.drag.active || options_.quit_after_frames > 0 || benchmarking_ ||
                     !dropped_.empty() || options_.hidden || s.animation.playing || animation_job_running(s) ||
                     metrics_pending(s);
   if (busy || idle_frames_ < 3) glfwPollEvents();
@@ -479,6 +483,7 @@ bool Viewer::frame() {
   if (close_requested()) return false;
   guarded("internal error", [&] {
     if (poll_weights(s)) idle_frames_ = 0;
+    if (poll_generate_cage(s) || s.ui.cage_gen.task.busy()) idle_frames_ = 0;
     if (poll_scene_read(s) || scene_read_running(s)) idle_frames_ = 0;
     if (s.ui.worker.busy()) idle_frames_ = 0;
     if (!dropped_.empty()) {

@@ -209,3 +209,40 @@ TEST_CASE("the Animator with keyframes, playing, and after an undone keyframe ed
   CHECK(animation_track(s).size() == 4);
   check_window_pixels(s, frames_and_screenshot(*v, "animator_after_undo", 4, true));
 }
+
+TEST_CASE("a character alone gets a cage from Generate cage, drawn and bound", "[app][cage_gen]") {
+  ViewerOptions o;
+  o.character_path = cagelab_test::asset("character.obj");
+  o.hidden = true;
+  o.use_config = false;
+  o.width = 1600;
+  o.height = 1000;
+  o.vsync = false;
+  std::string error;
+  std::unique_ptr<Viewer> v = Viewer::create(o, error);
+  if (!v) CAGELAB_NO_WINDOW(error);
+  AppState& s = v->state();
+  s.session.state_folder = cagelab_test::temp_folder("panels_cage_gen");
+  REQUIRE(s.has_character());
+  REQUIRE_FALSE(s.has_cage());
+  s.ui.show_fbx_importer = false;
+  const std::array<float, 3> cage_rgb{s.view.render.cage_colour[0], s.view.render.cage_colour[1],
+                                      s.view.render.cage_colour[2]};
+  render::Image before = frames_and_screenshot(*v, "generate_cage_before");
+  const Rect canvas{s.ui.canvas_x, s.ui.canvas_y, s.ui.canvas_x + s.ui.canvas_width, s.ui.canvas_y + s.ui.canvas_height};
+  CHECK(share_of_colour(before, canvas, cage_rgb) < 1e-4);
+
+  REQUIRE(start_generate_cage(s));
+  int frames = 0;
+  while (s.ui.cage_gen.task.busy() && frames++ < 100000) REQUIRE(v->frame());
+  REQUIRE(v->frame());
+  REQUIRE(s.has_cage());
+  CHECK(s.scene.cage_report.ok());
+  CHECK(s.scene.vertices_outside <= 0);
+  bind(*v);
+  const render::Image after = frames_and_screenshot(*v, "generate_cage_after");
+  check_window_pixels(s, after);
+  INFO("cage-coloured share of the canvas: " << share_of_colour(after, canvas, cage_rgb));
+  CHECK(share_of_colour(after, canvas, cage_rgb) > 2e-3);
+  std::filesystem::remove_all(s.session.state_folder);
+}

@@ -41,6 +41,14 @@ check "--vertices 60 --offset 0.01 as .ply" "$exe" cage --mesh "$character" --ve
 check "it is valid, 60 vertices within 25%" cage_ok "$character" "$tmp/c.ply" 60
 check "--resolution 80 as .off" "$exe" cage --mesh "$character" --resolution 80 -o "$tmp/c.off"
 check "it is valid" cage_ok "$character" "$tmp/c.off" 150
+# From a scene file: its character, picked by name, or by number with --fbx-character.
+check "a scene with the bundled character (.fbx)" \
+  "$exe" export-scene --mesh "$character" --cage "$assets/cage.obj" -o "$tmp/scene.fbx"
+check "cage of the scene's character (--fbx)" "$exe" cage --fbx "$tmp/scene.fbx" --vertices 100 -o "$tmp/fbx.obj"
+check "it is valid around the character, 100 vertices within 25%" cage_ok "$character" "$tmp/fbx.obj" 100
+check "--fbx-character 0 picks the first mesh" "$exe" cage --fbx "$tmp/scene.fbx" --fbx-character 0 --vertices 100 \
+  -o "$tmp/fbx0.obj"
+check "the same cage" cmp -s "$tmp/fbx.obj" "$tmp/fbx0.obj"
 
 # fails_cleanly WORDS ARGS...: exit non-zero, one line on stderr naming WORDS, no output file.
 fails_cleanly() {
@@ -62,6 +70,9 @@ check "a NaN coordinate fails cleanly" fails_cleanly "nan" --mesh "$tmp/nan.obj"
 check "a target below the minimum fails cleanly" fails_cleanly "at least 8" --mesh "$character" --vertices 5
 check "a missing file fails cleanly" fails_cleanly "missing.obj" --mesh "$tmp/missing.obj"
 check "neither --mesh nor --fbx fails cleanly" fails_cleanly "--mesh or --fbx"
+printf 'not a scene: { 3.14 "\n%.0s' $(seq 150) > "$tmp/bad.fbx"
+check "a malformed scene fails cleanly" fails_cleanly "bad.fbx" --fbx "$tmp/bad.fbx"
+check "a scene mesh number out of range fails cleanly" fails_cleanly "7" --fbx "$tmp/scene.fbx" --fbx-character 7
 cp "$tmp/c.obj" "$tmp/keep.obj"
 check "a failed run leaves an existing output alone" \
   bash -c "! '$exe' cage --mesh '$character' --vertices 5 -o '$tmp/keep.obj' 2>/dev/null && cmp -s '$tmp/c.obj' '$tmp/keep.obj'"
