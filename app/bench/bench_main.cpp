@@ -510,6 +510,9 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "Binds per measurement (default 5, 3 with --quick)")->check(CLI::Range(1, 1000));
   app.add_flag("--csv", csv, "Print one CSV row per bind (single-pair run)");
   app.add_flag("--quick", quick, "Small scenes only, a few seconds");
+  std::vector<std::string> only;
+  app.add_option("--only", only, "Run only these parts: binds, files, streaming, cage (default: all)")
+      ->check(CLI::IsMember({"binds", "files", "streaming", "cage"}));
   CLI11_PARSE(app, argc, argv);
 
   if (!mesh.empty() || !cage.empty() || csv) {
@@ -553,14 +556,18 @@ int main(int argc, char** argv) {
         read_mesh(ogre + "Ogre_Cage.obj", q.cage).ok)
       scenes.push_back(std::move(q));
   }
-  for (const Scene& s : scenes) bench_scene(s, nt, repeat, true, quick);
-  std::printf("\npeak memory (ru_maxrss): %.0f MB\n", peak_rss_mb());
-  bench_files_and_checks(scenes.front(), quick ? 20000 : 200000, quick ? 100 : 500, nt);
+  const auto part = [&](const char* name) { return only.empty() || std::find(only.begin(), only.end(), name) != only.end(); };
+  if (part("binds")) {
+    for (const Scene& s : scenes) bench_scene(s, nt, repeat, true, quick);
+    std::printf("\npeak memory (ru_maxrss): %.0f MB\n", peak_rss_mb());
+  }
+  if (part("files")) bench_files_and_checks(scenes.front(), quick ? 20000 : 200000, quick ? 100 : 500, nt);
   // One pose of a 640k-vertex character in a cage of 780 faces, stored and streamed.
-  app::bench_streaming(blob_character(quick ? 20000 : 640000), quick ? cage160 : uv_cage(14, 30), nt, quick,
-                       [](const auto& measure, double& a, double& b) { return in_fresh_process(measure, a, b); });
+  if (part("streaming"))
+    app::bench_streaming(blob_character(quick ? 20000 : 640000), quick ? cage160 : uv_cage(14, 30), nt, quick,
+                         [](const auto& measure, double& a, double& b) { return in_fresh_process(measure, a, b); });
   // A 150-vertex cage of generated characters of 50k and 200k vertices (10k with --quick), last: it
   // resets the peak memory count to measure its own.
-  app::bench_cage_generation(nt, quick);
+  if (part("cage")) app::bench_cage_generation(nt, quick);
   return 0;
 }
