@@ -293,34 +293,10 @@ struct Scene {
   Mesh character, cage;
 };
 
-/// The weights file (original CageLab text layout, full precision) of a rows×cols matrix written and
-/// read back, and the outside-the-cage check of the scene's points: seconds, and whether the file read
-/// back bit for bit.
-void bench_files_and_checks(const Scene& s, long rows, long cols, int threads) {
-  std::printf("\nweights file and cage check (not counted in the peak memory above)\n");
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("cagelab-bench-" + std::to_string(::getpid()));
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  const std::string path = (dir / "weights.txt").string();
-  const Eigen::MatrixXd W = Eigen::MatrixXd::Random(rows, cols);
-  auto t0 = Clock::now();
-  const Status ws = write_weights(path, W, Eigen::MatrixXd(), threads);
-  const double tw = seconds_since(t0);
-  WeightsFile r;
-  t0 = Clock::now();
-  const Status rs = ws ? read_weights(path, rows, cols, 0, r, CoordKind::MeanValue, threads) : ws;
-  const double tr = seconds_since(t0);
-  const double mb = static_cast<double>(fs::file_size(path, ec)) / 1e6, n = static_cast<double>(rows) * static_cast<double>(cols);
-  fs::remove_all(dir, ec);
-  if (!ws || !rs) {
-    std::printf("  weights file failed: %s\n", (!ws ? ws : rs).message.c_str());
-  } else {
-    const bool same = r.W.rows() == rows && r.W.cols() == cols && std::memcmp(r.W.data(), W.data(), sizeof(double) * W.size()) == 0;
-    std::printf("  %ld x %ld weights (%.0f MB of text): write %.3f s (%.1f ns per number), read %.3f s (%.1f ns per number)%s\n",
-                rows, cols, mb, tw, tw * 1e9 / n, tr, tr * 1e9 / n, same ? "" : "  [READ BACK DIFFERENT]");
-  }
-  t0 = Clock::now();
+/// The outside-the-cage check of a scene's points (the weights file rows are in stream_bench.cpp).
+void bench_outside_check(const Scene& s, int threads) {
+  std::printf("\ncage check (not counted in the peak memory above)\n");
+  const auto t0 = Clock::now();
   const long outside = count_outside(s.character.V, s.cage, nullptr, threads);
   const double tc = seconds_since(t0);
   std::printf("  outside-the-cage check (generalized winding number), %s: %.3f s (%ld outside)\n", s.name.c_str(), tc, outside);
@@ -511,8 +487,10 @@ int main(int argc, char** argv) {
   app.add_flag("--csv", csv, "Print one CSV row per bind (single-pair run)");
   app.add_flag("--quick", quick, "Small scenes only, a few seconds");
   std::vector<std::string> only;
-  app.add_option("--only", only, "Run only these parts: binds, files, streaming, cage (default: all)")
-      ->check(CLI::IsMember({"binds", "files", "streaming", "cage"}));
+  app.add_option("--only", only,
+                 "Run only these parts: binds (every type, and the cage check), streaming (mesh and weights files, "
+                 "one-pose commands), cage (generation); default: all")
+      ->check(CLI::IsMember({"binds", "streaming", "cage"}));
   CLI11_PARSE(app, argc, argv);
 
   if (!mesh.empty() || !cage.empty() || csv) {
@@ -560,8 +538,8 @@ int main(int argc, char** argv) {
   if (part("binds")) {
     for (const Scene& s : scenes) bench_scene(s, nt, repeat, true, quick);
     std::printf("\npeak memory (ru_maxrss): %.0f MB\n", peak_rss_mb());
+    bench_outside_check(scenes.front(), nt);
   }
-  if (part("files")) bench_files_and_checks(scenes.front(), quick ? 20000 : 200000, quick ? 100 : 500, nt);
   // One pose of a 640k-vertex character in a cage of 780 faces, stored and streamed.
   if (part("streaming"))
     app::bench_streaming(blob_character(quick ? 20000 : 640000), quick ? cage160 : uv_cage(14, 30), nt, quick,

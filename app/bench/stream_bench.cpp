@@ -118,8 +118,7 @@ void bench_mesh_files(const std::filesystem::path& dir, bool quick) {
   }
 }
 
-void bench_weights_file(const std::filesystem::path& dir, bool quick, int threads) {
-  const long rows = quick ? 10000 : 50000, cols = 1000;
+void bench_weights_file(const std::filesystem::path& dir, long rows, long cols, int threads) {
   Eigen::MatrixXd W(rows, cols);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(0, 1e-2);
@@ -208,7 +207,9 @@ void bench_streaming(const Mesh& character, const Mesh& cage, int threads, bool 
     return;
   }
   bench_mesh_files(dir, quick);
-  bench_weights_file(dir, quick, threads);
+  // About 1 GB and 2 GB of text (a few MB with --quick).
+  bench_weights_file(dir, quick ? 10000 : 50000, 1000, threads);
+  if (!quick) bench_weights_file(dir, 200000, 500, threads);
   fs::remove_all(dir, ec);
   bench_one_pose(character, cage, threads, in_child);
 }

@@ -37,7 +37,7 @@ for coords in $("$1" coords --tokens); do
   ! grep -qE "^  $coords +bind failed" <<<"$quick" || { echo "FAIL: --quick: $coords failed"; exit 1; }
 done
 
-grep -qE "^  20000 x 100 weights \([0-9]+ MB of text\): write .* read .*per number\)$" <<<"$quick" ||
+grep -qE "^  weights 10000 x 1000 \([0-9]+ MB of text\): write .* read .* MB per CPU second\) \[read >= 400 MB/s: (PASS|MISS)\]$" <<<"$quick" ||
   { echo "FAIL: --quick weights file line (or the file did not read back the same)"; exit 1; }
 grep -q "outside-the-cage check" <<<"$quick" || { echo "FAIL: --quick cage check line"; exit 1; }
 
