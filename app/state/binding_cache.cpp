@@ -94,6 +94,11 @@ void set_coord_param(AppState& s, CoordParamId id, double value) {
     for (CachedBinding& b : s.bindings)
       if (takes(b.kind)) std::const_pointer_cast<Binding>(b.binding)->set_params(s.ui.coord_params);
     if (s.scene.posed && takes(s.document.coords)) s.scene.posed->set_params(s.ui.coord_params);
+    for (ComparePose& p : s.compare.poses)  // the comparison views' own posed characters
+      if (p.posed && takes(p.kind)) {
+        p.posed->set_params(s.ui.coord_params);
+        p.revision = ++s.compare.next_revision;
+      }
     ++s.revisions.character_pose;
     return;
   }

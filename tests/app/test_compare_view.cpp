@@ -409,3 +409,28 @@ TEST_CASE("four views: mean value, Green, harmonic and the heat map", "[app][slo
   CHECK(metrics_row(s, CoordKind::Harmonic)->metrics.negative_share == 0.0);  // harmonic weights are never negative
   save_window(*v, "compare_metrics.png");
 }
+
+TEST_CASE("a deformation-time parameter re-poses the comparison views too", "[app][coords]") {
+  CAGELAB_OPEN_VIEWER(v);
+  AppState& s = v->state();
+  settle(*v);
+  set_compare_layout(s, CompareLayout::Two);
+  s.compare.views[1].kind = CoordKind::Somigliana;
+  s.compare.bind_requested = true;
+  settle(*v);
+  REQUIRE(v->frame());
+  REQUIRE(view_is_bound(s, 1));
+  select_handles(s, paw_handles(s, 0.25), SelectOp::Replace);
+  REQUIRE(apply(s, ScaleSelection{1.8}));
+  REQUIRE(v->frame());
+  const Eigen::MatrixXd before = view_vertices(s, 1);
+  set_coord_param(s, CoordParamId::Gamma, 4.0);  // bulging: no new binding, a new deformation
+  REQUIRE(v->frame());
+  const Eigen::MatrixXd after = view_vertices(s, 1);
+  const auto b = cached_binding(s, CoordKind::Somigliana);
+  REQUIRE(b);
+  const Eigen::MatrixXd expected = b->deform(s.document.cage_pose);  // with the binding's new parameters
+  const double diag = bbox_diagonal(s.document.character->V);
+  CHECK((after - before).rowwise().norm().maxCoeff() > 1e-4 * diag);
+  CHECK((after - expected).rowwise().norm().maxCoeff() < 1e-5 * diag);
+}
