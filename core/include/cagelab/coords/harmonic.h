@@ -86,26 +86,29 @@ namespace harmonic_detail {
 /// so neither do the results.
 constexpr int kHandleBlock = 4;
 
-/// Fails on a cage or grid harmonic coordinates cannot use; fills the grid's extent.
-inline Status check_harmonic_cage(const Mesh& cage, int grid) {
+/// The name the grid types' messages start with (harmonic coordinates unless told otherwise).
+constexpr const char* kHarmonicName = "harmonic coordinates";
+
+/// Fails on a cage or grid a grid type (`what`: its name in messages) cannot use.
+inline Status check_harmonic_cage(const Mesh& cage, int grid, const std::string& what = kHarmonicName) {
   if (cage.V.rows() < 4 || cage.F.rows() < 4 || cage.V.cols() != 3 || cage.F.cols() != 3)
-    return Status::error("harmonic coordinates: the cage needs at least 4 vertices and 4 triangles");
-  if (!cage.V.allFinite()) return Status::error("harmonic coordinates: non-finite cage coordinates");
+    return Status::error(what + ": the cage needs at least 4 vertices and 4 triangles");
+  if (!cage.V.allFinite()) return Status::error(what + ": non-finite cage coordinates");
   const long nC = cage.V.rows();
   if (cage.F.minCoeff() < 0 || cage.F.maxCoeff() >= nC)
-    return Status::error("harmonic coordinates: cage face index out of range (" + std::to_string(nC) + " vertices)");
+    return Status::error(what + ": cage face index out of range (" + std::to_string(nC) + " vertices)");
   if (grid < harmonic_grid_min || grid > harmonic_grid_max)
-    return Status::error("harmonic coordinates: grid " + std::to_string(grid) + " out of range (" +
+    return Status::error(what + ": grid " + std::to_string(grid) + " out of range (" +
                          std::to_string(harmonic_grid_min) + "–" + std::to_string(harmonic_grid_max) + ")");
   const Eigen::RowVector3d lo = cage.V.colwise().minCoeff(), hi = cage.V.colwise().maxCoeff();
-  if (!((hi - lo).maxCoeff() > 0)) return Status::error("harmonic coordinates: the cage has no extent");
+  if (!((hi - lo).maxCoeff() > 0)) return Status::error(what + ": the cage has no extent");
   return Status::success();
 }
 
-inline Status check_harmonic_points(const Eigen::MatrixXd& V) {
-  if (V.rows() == 0) return Status::error("harmonic coordinates: no points to bind");
-  if (V.cols() != 3) return Status::error("harmonic coordinates: points must be #V×3");
-  if (!V.allFinite()) return Status::error("harmonic coordinates: non-finite point coordinates");
+inline Status check_harmonic_points(const Eigen::MatrixXd& V, const std::string& what = kHarmonicName) {
+  if (V.rows() == 0) return Status::error(what + ": no points to bind");
+  if (V.cols() != 3) return Status::error(what + ": points must be #V×3");
+  if (!V.allFinite()) return Status::error(what + ": non-finite point coordinates");
   return Status::success();
 }
 
@@ -141,6 +144,9 @@ struct HarmonicSystem {
   std::vector<int> unk;        ///< node → unknown number, -1 for the others
   std::vector<long> unk_node;  ///< unknown → node
   std::vector<int> tri;        ///< node → face of its closest cage point when within reach, else -1
+  std::vector<long> dir_node;  ///< Dirichlet node (not an unknown, 26-adjacent to one) → node
+  std::vector<int> dir_tri;    ///< Dirichlet node → face of its closest cage point
+  Eigen::MatrixXd dir_bary;    ///< #Dirichlet×3: that point's barycentric coordinates in the face
   SpMatR A;                    ///< the 7-point Laplacian of the unknowns
   Eigen::SparseMatrix<double> R;  ///< nU × nC, column j: handle j's right-hand side
   long unknowns() const { return long(unk_node.size()); }
@@ -149,7 +155,7 @@ struct HarmonicSystem {
 /// Builds the grid of `grid` cells on the cage's longest side, classifies its nodes and sets up the
 /// system; progress in [0, 0.15]. Warnings (an open cage) go to `result`.
 inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, Status& result,
-                              const Progress& progress, int threads) {
+                              const Progress& progress, int threads, const std::string& what = kHarmonicName) {
   const long nC = cage.V.rows();
   const Eigen::RowVector3d lo = cage.V.colwise().minCoeff(), hi = cage.V.colwise().maxCoeff();
   const double longest = (hi - lo).maxCoeff();
@@ -215,7 +221,7 @@ inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, S
     const bool closed = topology.closed && topology.consistently_oriented;
     if (!closed)
       result.warnings.push_back(
-          "harmonic coordinates: the cage is not a closed, consistently oriented surface; inside/outside "
+          what + ": the cage is not a closed, consistently oriented surface; inside/outside "
           "follows its generalized winding number");
     // Nodes to evaluate: all of them for an open cage; for a closed one, the nodes near the surface and
     // one node per connected region of the others (the winding number is constant on each region,
@@ -357,6 +363,9 @@ inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, S
     sys.unk = std::move(unk);
     sys.unk_node = std::move(unk_node);
     sys.tri = std::move(tri);
+    sys.dir_node = std::move(dir_node);
+    sys.dir_tri = std::move(dir_tri);
+    sys.dir_bary = std::move(dir_bary);
     sys.A = std::move(A);
     sys.R = std::move(R);
   }
@@ -414,8 +423,8 @@ inline void harmonic_rows(const HarmonicSystem& sys, const Eigen::MatrixXd& V, H
   out.Wint.setFromTriplets(tw.begin(), tw.end());
 }
 
-inline std::string uncovered_warning(long uncovered) {
-  return "harmonic coordinates: " + std::to_string(uncovered) +
+inline std::string uncovered_warning(long uncovered, const std::string& what = kHarmonicName) {
+  return what + ": " + std::to_string(uncovered) +
          " vertices lie outside the cage or where it is thinner than a grid cell; their weights are those of the "
          "closest cage point";
 }
@@ -434,22 +443,29 @@ inline void normalise_rows(Eigen::MatrixXd& Wn) {
     if (sums[v] > 0) Wn.row(v) /= sums[v];
 }
 
+/// The warning of a cage with no grid node inside (thinner than a cell everywhere).
+inline std::string no_unknowns_warning(const std::string& what = kHarmonicName) {
+  return what + ": no grid node lies inside the cage: it is thinner than a grid cell everywhere (raise the grid); "
+                "the weights are those of the closest cage point";
+}
+
 /// Solves every handle's field (multigrid-preconditioned CG, kHandleBlock handles per solve) and hands
 /// each block of clamped solutions to sink(block, j0, cols, X) on the solving thread; progress in
-/// [0.2, 1]. Frees the system's operator. Warnings (not converged, no unknowns) go to `result`.
+/// [f0, f1]. Frees the system's operator. Warnings (not converged, no unknowns) go to `result`.
 template <class Sink>
-inline Status solve_handles(HarmonicSystem& sys, Status& result, const Progress& progress, int threads, Sink&& sink) {
+inline Status solve_handles(HarmonicSystem& sys, Status& result, const Progress& progress, int threads, Sink&& sink,
+                            const std::string& what = kHarmonicName, double f0 = 0.2, double f1 = 1.0) {
   constexpr int K = kHandleBlock;
   const long nU = sys.unknowns(), nC = sys.nC;
   if (nU == 0) {
-    result.warnings.push_back("harmonic coordinates: no grid node lies inside the cage (raise the grid)");
-    if (!report(progress, 1.0)) return Status::error("cancelled");
+    result.warnings.push_back(no_unknowns_warning(what));
+    if (!report(progress, f1)) return Status::error("cancelled");
     return Status::success();
   }
   Multigrid mg;
   build_multigrid(sys.g, std::vector<long>(sys.unk_node), std::move(sys.A), mg);
   if (mg.coarse.info() != Eigen::Success)
-    return Status::error("harmonic coordinates: the coarse grid system could not be factorised");
+    return Status::error(what + ": the coarse grid system could not be factorised");
   const long blocks = (nC + K - 1) / K;
   // Each solving thread holds about ten blocks of #unknowns × K doubles on the fine level (plus
   // a share more on the coarse ones); cap the threads so that these stay within the budget.
@@ -460,7 +476,7 @@ inline Status solve_handles(HarmonicSystem& sys, Status& result, const Progress&
   for (int t = 0; t < solvers; ++t) work.emplace_back(mg);
   std::atomic<bool> unconverged{false};
   const Eigen::SparseMatrix<double>& R = sys.R;
-  if (!run_tasks(blocks, solvers, progress, 0.2, 1.0, [&](long blk, int worker, const std::atomic<bool>& stop) {
+  if (!run_tasks(blocks, solvers, progress, f0, f1, [&](long blk, int worker, const std::atomic<bool>& stop) {
         const long j0 = blk * K, cols = std::min<long>(K, nC - j0);
         Block<K> B = Block<K>::Zero(nU, K), X;
         for (long c = 0; c < cols; ++c)
@@ -472,7 +488,7 @@ inline Status solve_handles(HarmonicSystem& sys, Status& result, const Progress&
         sink(blk, j0, cols, X);
       }))
     return Status::error("cancelled");
-  if (unconverged.load()) result.warnings.push_back("harmonic coordinates: the grid solver did not fully converge");
+  if (unconverged.load()) result.warnings.push_back(what + ": the grid solver did not fully converge");
   return Status::success();
 }
 
@@ -525,6 +541,7 @@ struct HarmonicGrid {
   harmonic_detail::HarmonicSystem system;
   std::vector<harmonic_detail::Block<harmonic_detail::kHandleBlock>> X;  ///< per block of handles
   int grid = 0;
+  std::string name = harmonic_detail::kHarmonicName;  ///< the type's name in messages
 };
 
 /// Solves the harmonic fields of `cage` on a grid of `grid` cells (see harmonic_coordinates) into
@@ -556,16 +573,17 @@ inline Status harmonic_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out,
 }
 
 /// Harmonic coordinates W (#V×#C) of the points V (#V×3) from a solved grid: row for row what
-/// harmonic_coordinates gives for the same cage and grid, bit for bit. A warning counts the points
+/// harmonic_coordinates gives for the same cage and grid, bit for bit. The other grid types
+/// (bounded_biharmonic.h, local_barycentric.h) interpolate their solved grids with it too. A warning counts the points
 /// outside the cage or in parts thinner than a cell.
 inline Status harmonic_interpolate(const HarmonicGrid& solved, const Eigen::MatrixXd& V, Eigen::MatrixXd& W) {
   using namespace harmonic_detail;
-  Status s = check_harmonic_points(V);
+  Status s = check_harmonic_points(V, solved.name);
   if (!s) return s;
   try {
     HarmonicRows rows;
     harmonic_rows(solved.system, V, rows);
-    if (rows.uncovered > 0) s.warnings.push_back(uncovered_warning(rows.uncovered));
+    if (rows.uncovered > 0) s.warnings.push_back(uncovered_warning(rows.uncovered, solved.name));
     for (size_t blk = 0; blk < solved.X.size() && solved.system.unknowns() > 0; ++blk) {
       const long j0 = long(blk) * kHandleBlock;
       add_handles(rows, solved.X[blk], j0, std::min<long>(kHandleBlock, solved.system.nC - j0));
@@ -574,7 +592,7 @@ inline Status harmonic_interpolate(const HarmonicGrid& solved, const Eigen::Matr
     W.swap(rows.Wn);
     return s;
   } catch (const std::bad_alloc&) {
-    return Status::error("harmonic coordinates: out of memory (grid " + std::to_string(solved.grid) + ")");
+    return Status::error(solved.name + ": out of memory (grid " + std::to_string(solved.grid) + ")");
   }
 }
 

@@ -108,44 +108,66 @@ inline void vcycle(const Multigrid& mg, const Block<K>& r, Block<K>& z, MgWork<K
   z = w.x[0];
 }
 
-/// Preconditioned conjugate gradients on A X = B, column by column (each with its own step sizes),
-/// X starting at 0, until every column has ‖r‖ ≤ tol·‖b‖ (columns with b = 0 give 0). Returns the
-/// largest relative residual reached, or a negative value when stopped early through `stop`.
-template <int K>
-inline double pcg(const Multigrid& mg, const Block<K>& B, Block<K>& X, double tol, int max_iter, MgWork<K>& w,
-                  const std::atomic<bool>& stop) {
+/// Preconditioned conjugate gradients on an SPD operator, column by column (each with its own step
+/// sizes): apply(P, AP) writes AP = A·P, precondition(R, Z) writes Z = M⁻¹R. X holds the start (#rows × K;
+/// `zero_start`: X is 0 and is not applied) and the result: every column ends with ‖r‖ ≤ tol·‖b‖
+/// (columns with b = 0 keep a zero start). Returns the largest relative residual reached, or a
+/// negative value when stopped early through `stop`.
+template <int K, class Apply, class Precondition>
+inline double pcg_solve(const Apply& apply, const Precondition& precondition, const Block<K>& B, Block<K>& X,
+                        bool zero_start, double tol, int max_iter, const std::atomic<bool>& stop) {
   using Row = Eigen::Array<double, 1, K>;
-  const SpMatR& A = mg.levels[0].A;
   const Eigen::Index n = B.rows();
-  X.setZero(n, K);
+  if (zero_start) X.setZero(n, K);
   const Row bn = B.colwise().norm().array();
-  Eigen::Array<bool, 1, K> active = bn > 0.0;
-  if (!active.any()) return 0.0;
   Block<K> R = B, Z(n, K), P(n, K), AP(n, K);
-  vcycle<K>(mg, R, Z, w);
+  if (!zero_start) {
+    apply(X, AP);
+    R -= AP;
+  }
+  Eigen::Array<bool, 1, K> active = bn > 0.0;
+  Row rel = Row::Zero();
+  if (!zero_start)
+    for (int k = 0; k < K; ++k) {
+      const double rn = R.col(k).norm();
+      rel[k] = rn / (bn[k] > 0.0 ? bn[k] : 1.0);
+      active[k] = rel[k] > tol;
+    }
+  if (!active.any()) return rel.maxCoeff();
+  const Row scale = (bn > 0.0).select(bn, 1.0);
+  precondition(R, Z);
   P = Z;
   Row rz = (R.array() * Z.array()).colwise().sum();
-  Row rel = Row::Zero();
   for (int it = 0; it < max_iter; ++it) {
     if (stop.load()) return -1.0;
-    AP.noalias() = A * P;
+    apply(P, AP);
     const Row pAp = (P.array() * AP.array()).colwise().sum();
     const Row alpha = (active && pAp > 0.0).select(rz / pAp, 0.0);
     X.noalias() += P * alpha.matrix().asDiagonal();
     R.noalias() -= AP * alpha.matrix().asDiagonal();
     for (int k = 0; k < K; ++k)
       if (active[k]) {
-        rel[k] = R.col(k).norm() / bn[k];
+        rel[k] = R.col(k).norm() / scale[k];
         active[k] = rel[k] > tol && pAp[k] > 0.0;
       }
-    if (!active.any()) break;
-    vcycle<K>(mg, R, Z, w);
+    if (!active.any() || it + 1 == max_iter) break;
+    precondition(R, Z);
     const Row rz_new = (R.array() * Z.array()).colwise().sum();
     const Row beta = active.select(rz_new / rz, 0.0);
     P = Z + P * beta.matrix().asDiagonal();
     rz = rz_new;
   }
   return rel.maxCoeff();
+}
+
+/// pcg_solve on the finest operator of `mg`, preconditioned with one V-cycle, from X = 0.
+template <int K>
+inline double pcg(const Multigrid& mg, const Block<K>& B, Block<K>& X, double tol, int max_iter, MgWork<K>& w,
+                  const std::atomic<bool>& stop) {
+  const SpMatR& A = mg.levels[0].A;
+  return pcg_solve<K>([&](const Block<K>& P, Block<K>& AP) { AP.noalias() = A * P; },
+                      [&](const Block<K>& R, Block<K>& Z) { vcycle<K>(mg, R, Z, w); }, B, X, true, tol, max_iter,
+                      stop);
 }
 
 /// Builds the hierarchy on top of the fine operator A0 whose unknowns are the grid nodes `node`.
