@@ -45,8 +45,8 @@ TEST_CASE("coordinate table: tokens, aliases and labels are unique and parse bac
       CHECK(cagelab::parse_coord_kind(a, ka));
       CHECK(ka == t.kind);
     }
-    for (const cagelab::CoordParam& p : cagelab::coord_params())
-      if (t.takes(p.id)) CHECK(t.on_grid == (p.id == cagelab::CoordParamId::Grid));
+    // The grid types, and only they, take the grid.
+    CHECK(t.takes(cagelab::CoordParamId::Grid) == t.on_grid);
   }
   CoordKind k = CoordKind::MeanValue;
   CHECK(cagelab::parse_coord_kind("none", k));
@@ -102,8 +102,11 @@ TEST_CASE("bind: every type of the table, with the guarantees its entry states",
     for (const CoordType& t : cagelab::coord_types()) {
       CAPTURE(cc.name, t.token);
       BindOptions o;
-      o.params[cagelab::CoordParamId::Grid] = 48;
-      const double cell = (cage.V.colwise().maxCoeff() - cage.V.colwise().minCoeff()).maxCoeff() / 48;
+      // The types optimised on the grid run tens of iterations per solve: a coarser grid keeps them quick.
+      const bool optimised = t.kind == CoordKind::BoundedBiharmonic || t.kind == CoordKind::LocalBarycentric;
+      const int grid = optimised ? 24 : 48;
+      o.params[cagelab::CoordParamId::Grid] = grid;
+      const double cell = (cage.V.colwise().maxCoeff() - cage.V.colwise().minCoeff()).maxCoeff() / grid;
       Binding bnd;
       const Status s = cagelab::bind(character, cage, t.kind, bnd, {}, o);
       REQUIRE(s.ok);

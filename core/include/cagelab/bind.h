@@ -9,8 +9,10 @@
 
 #include "binding.h"
 #include "coord_types.h"
+#include "coords/bounded_biharmonic.h"
 #include "coords/green.h"
 #include "coords/harmonic.h"
+#include "coords/local_barycentric.h"
 #include "coords/max_entropy.h"
 #include "coords/max_likelihood.h"
 #include "coords/mean_value.h"
@@ -22,6 +24,21 @@
 #include "status.h"
 
 namespace cagelab {
+
+/// The fields of a type solved on a grid (coord_types.h: on_grid; harmonic, bounded biharmonic, local
+/// barycentric) for `cage`, with the type's parameters, into `out` (interpolate them at any points with
+/// harmonic_interpolate). Fails like the type's kernel, or for a type that is not on a grid.
+inline Status solve_coordinate_grid(CoordKind kind, const Mesh& cage, const CoordParams& params, HarmonicGrid& out,
+                                    const Progress& progress = {}, int threads = 0) {
+  switch (kind) {
+    case CoordKind::Harmonic: return harmonic_grid_solve(cage, params.grid(), out, progress, threads);
+    case CoordKind::BoundedBiharmonic: return bbw_grid_solve(cage, params.grid(), out, progress, threads);
+    case CoordKind::LocalBarycentric:
+      return lbc_grid_solve(cage, params.grid(), static_cast<LbcWeighting>(static_cast<int>(params[CoordParamId::Weighting])),
+                            out, progress, threads);
+    default: return Status::error(std::string("bind: ") + coord_kind_label(kind) + " coordinates are not solved on a grid");
+  }
+}
 
 namespace binding_detail {
 
@@ -47,6 +64,15 @@ inline Status compute_coordinates(CoordKind kind, const Mesh& character, const M
                                          W, progress, options.threads);
     case CoordKind::MaxLikelihood:
       return maximum_likelihood_coordinates(character.V, cage, W, progress, options.threads);
+    case CoordKind::BoundedBiharmonic:
+    case CoordKind::LocalBarycentric: {
+      HarmonicGrid solved;
+      const Status s = solve_coordinate_grid(kind, cage, options.params, solved, progress, options.threads);
+      if (!s) return s;
+      Status t = harmonic_interpolate(solved, character.V, W);
+      t.warnings.insert(t.warnings.begin(), s.warnings.begin(), s.warnings.end());
+      return t;
+    }
     case CoordKind::None:
       break;
   }

@@ -23,6 +23,8 @@ enum class CoordKind {
   Somigliana,
   MaxEntropy,
   MaxLikelihood,
+  BoundedBiharmonic,
+  LocalBarycentric,
 };
 
 /// How far a type guarantees a property.
@@ -34,7 +36,7 @@ enum class Holds {
 
 /// A numeric parameter of one or more coordinate types (given as `--KEY` on the command line and
 /// saved under KEY in session files).
-enum class CoordParamId { Grid, Nu, Gamma, Prior, Count };
+enum class CoordParamId { Grid, Nu, Gamma, Prior, Weighting, Count };
 
 struct CoordParam {
   CoordParamId id;
@@ -62,6 +64,10 @@ inline const std::array<CoordParam, static_cast<size_t>(CoordParamId::Count)>& c
        0, 2, 0.0, false, nullptr, true},
       {CoordParamId::Prior, "prior", "Prior", "prior of maximum entropy coordinates: area (tetrahedron area excess) or solid-angle", 0, 1, 0, 1, 0, true, "area solid-angle",
        false},
+      {CoordParamId::Weighting, "weighting", "Weighting",
+       "weighting of local barycentric coordinates' total variation by the geodesic distance d from each cage vertex: "
+       "constant, linear (d), square (d², the paper's default) or square-root",
+       0, 3, 0, 3, 2, true, "constant linear square square-root", false},
   }};
   return params;
 }
@@ -118,8 +124,8 @@ struct CoordType {
 
 inline constexpr uint32_t coord_param_bit(CoordParamId id) { return 1u << static_cast<unsigned>(id); }
 
-inline const std::array<CoordType, 8>& coord_types() {
-  static const std::array<CoordType, 8> types = {{
+inline const std::array<CoordType, 10>& coord_types() {
+  static const std::array<CoordType, 10> types = {{
       {CoordKind::MeanValue, "mvc", "mean-value meanvalue", "Mean value",
        "Ju, Schaefer, Warren: Mean Value Coordinates for Closed Triangular Meshes (SIGGRAPH 2005)", false, false, false, 0,
        Holds::No, Holds::Exactly, Holds::Exactly},
@@ -147,6 +153,14 @@ inline const std::array<CoordType, 8>& coord_types() {
       {CoordKind::MaxLikelihood, "mlc", "max-likelihood", "Maximum likelihood",
        "Chang, Deng, Hormann: Maximum Likelihood Coordinates (SGP 2023)", false, false, false, 0, Holds::Exactly,
        Holds::Exactly, Holds::Exactly},
+      // Bounded biharmonic weights reproduce constants only: not linearly precise.
+      {CoordKind::BoundedBiharmonic, "bbw", "bounded-biharmonic", "Bounded biharmonic",
+       "Jacobson, Baran, Popovic, Sorkine: Bounded Biharmonic Weights for Real-Time Deformation (SIGGRAPH 2011)",
+       false, true, false, coord_param_bit(CoordParamId::Grid), Holds::Exactly, Holds::No, Holds::Approximately},
+      {CoordKind::LocalBarycentric, "lbc", "local-barycentric", "Local barycentric",
+       "Zhang, Deng, Liu, Patane, Bouaziz, Hormann, Liu: Local Barycentric Coordinates (SIGGRAPH Asia 2014)", false,
+       true, false, coord_param_bit(CoordParamId::Grid) | coord_param_bit(CoordParamId::Weighting), Holds::Exactly,
+       Holds::Approximately, Holds::Approximately},
   }};
   return types;
 }

@@ -10,8 +10,8 @@
 ///
 /// Point-wise types (on_grid false in coord_types.h) bind each block as a character of its own through
 /// bind(): their kernels compute every row from that vertex alone, in lanes and blocks that the stream
-/// block is a multiple of. Harmonic coordinates solve their grid once (harmonic_grid_solve) and only
-/// interpolate per block. Any other grid type binds the whole character once and streams its rows.
+/// block is a multiple of. The grid types (harmonic, bounded biharmonic, local barycentric) solve their
+/// grid once (solve_coordinate_grid) and only interpolate per block.
 #include <Eigen/Core>
 #include <algorithm>
 #include <atomic>
@@ -156,14 +156,6 @@ inline Mesh character_rows(const Mesh& character, long r0, long r1) {
   return m;
 }
 
-/// Rows [r0, r1) of a whole binding as a binding of their own.
-inline Status binding_rows(const Binding& whole, const Mesh& cage, long r0, long r1, Binding& out) {
-  const long m = r1 - r0;
-  Eigen::MatrixXd W = whole.W().middleRows(r0, m);
-  Eigen::MatrixXd Psi = whole.Psi().size() > 0 ? Eigen::MatrixXd(whole.Psi().middleRows(r0, m)) : Eigen::MatrixXd();
-  return Binding::from_weights(cage, whole.kind(), std::move(W), std::move(Psi), out);
-}
-
 }  // namespace stream_detail
 
 /// Computes the coordinates of type `kind` of the character (#V vertices) in the cage block after
@@ -179,7 +171,7 @@ inline Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind 
                              long block = kStreamBlock, const std::function<void()>& on_failure = {}) {
   const CoordType* type = find_coord_type(kind);
   if (!type) return Status::error("bind: no coordinate kind chosen");
-  const bool harmonic = type->on_grid && kind == CoordKind::Harmonic;
+  const bool grid_type = type->on_grid;  // solved once, then interpolated block by block
   const long nv = character.vertex_count();
   block = std::max(1L, block);
   const int threads = resolve_thread_count(options.threads);
@@ -189,9 +181,8 @@ inline Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind 
     // A grid type's set-up first (the part of the progress bar it takes), then the blocks.
     double f0 = 0.0;
     Status result;
-    Binding whole;
     HarmonicGrid grid;
-    if (harmonic) {  // bind()'s checks, with its messages, before the solve
+    if (grid_type) {  // bind()'s checks, with its messages, before the solve
       Status s = binding_detail::check_bind_input(character, cage);
       for (const CoordParam& p : coord_params())
         if (s && type->takes(p.id)) {
@@ -200,11 +191,10 @@ inline Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind 
         }
       if (!s) return s;
     }
-    if (type->on_grid) {
+    if (grid_type) {
       f0 = 0.9;
       const Progress setup = [&](double t) { return report(progress, f0 * t); };
-      const Status s = harmonic ? harmonic_grid_solve(cage, options.params.grid(), grid, setup, options.threads)
-                         : bind(character, cage, kind, whole, setup, options);
+      const Status s = solve_coordinate_grid(kind, cage, options.params, grid, setup, options.threads);
       if (!s) return s;
       result.warnings = s.warnings;
     }
@@ -226,15 +216,13 @@ inline Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind 
       if (failed.load()) return;
       Binding rows;
       Status s;
-      if (harmonic) {
+      if (grid_type) {
         Eigen::MatrixXd W;
         s = harmonic_interpolate(grid, character.V.middleRows(r0, r1 - r0), W);
         if (s) {
           warnings.add(s.warnings, r0);
           s = Binding::from_weights(cage, kind, std::move(W), Eigen::MatrixXd(), rows);
         }
-      } else if (type->on_grid) {
-        s = stream_detail::binding_rows(whole, cage, r0, r1, rows);
       } else {
         s = bind(stream_detail::character_rows(character, r0, r1), cage, kind, rows, {}, one);
         if (s) warnings.add(s.warnings, r0);

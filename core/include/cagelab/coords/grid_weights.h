@@ -74,7 +74,9 @@ inline Status shifted_multigrid(const HarmonicSystem& sys, const SpMatR& A, doub
                                 const std::string& what, Multigrid& mg) {
   SpMatR shifted = A;
   for (long u = 0; u < sys.unknowns(); ++u) shifted.coeffRef(u, u) += shift;
-  build_multigrid(sys.g, std::vector<long>(sys.unk_node), std::move(shifted), mg);
+  // The shift keeps the coarse levels well conditioned: coarsen further, so that the LDLT solve, run in
+  // every V-cycle, stays cheap.
+  build_multigrid(sys.g, std::vector<long>(sys.unk_node), std::move(shifted), mg, 500);
   if (mg.coarse.info() != Eigen::Success) return Status::error(what + ": the coarse grid system could not be factorised");
   mg.sweeps = sweeps;
   return Status::success();

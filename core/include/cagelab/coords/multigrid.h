@@ -170,9 +170,10 @@ inline double pcg(const Multigrid& mg, const Block<K>& B, Block<K>& X, double to
                       stop);
 }
 
-/// Builds the hierarchy on top of the fine operator A0 whose unknowns are the grid nodes `node`.
-inline void build_multigrid(const Grid& g, std::vector<long> node, SpMatR A0, Multigrid& mg) {
-  constexpr Eigen::Index coarse_size = 3000;
+/// Builds the hierarchy on top of the fine operator A0 whose unknowns are the grid nodes `node`, coarsening
+/// until at most `coarse_size` unknowns are left for the sparse LDLT.
+inline void build_multigrid(const Grid& g, std::vector<long> node, SpMatR A0, Multigrid& mg,
+                            Eigen::Index coarse_size = 3000) {
   mg.levels.clear();
   mg.levels.emplace_back();
   {
