@@ -5,7 +5,11 @@
 //   cagelab-bench --mesh M --cage C --coords TOKEN [--grid N] [--threads N] [--repeat K] --csv
 //
 // Types solved on a grid (harmonic) cost a solve per cage vertex whatever the character's size: they
-// are timed, twice, on the scenes of at most 50k vertices in cages of at most 200 vertices.
+// are timed, twice, on the scenes of at most 50k vertices in cages of at most 200 vertices. The types
+// optimised on the grid (bbw, lbc) are timed apart, each bind in a fresh process with its peak memory,
+// beside harmonic coordinates on the same grids (32, 64, 128; --grid-types runs only that part):
+//
+//   cagelab-bench --grid-types [--grids 32,64,128]
 //
 // Times are wall-clock seconds; "ns/pair" is seconds × threads / (#vertices × #cage faces), i.e. the
 // cost of one (vertex, face) evaluation on one thread. The same figure from the process's CPU time is
@@ -350,6 +354,10 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
   std::printf("\n%s: %ld vertices, cage %ld vertices / %ld faces, %d threads\n", s.name.c_str(), nv, nc, nf, threads);
   for (const CoordType& type : coord_types()) {
     const CoordKind kind = type.kind;
+    if (type.on_grid && kind != CoordKind::Harmonic) {
+      std::printf("  %-8s (optimised on the grid: timed in the grid section)\n", type.token);
+      continue;
+    }
     if (type.on_grid && (nv > 50000 || nc > 200)) {
       std::printf("  %-8s (a grid solve per cage vertex: timed on scenes of at most 50k vertices and 200 cage "
                   "vertices)\n", type.token);
@@ -464,6 +472,67 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
   std::printf("  peak memory so far: %.0f MB\n", peak_rss_mb());
 }
 
+/// Resident memory of this process now, in MB.
+double current_rss_mb() {
+  long pages = 0, resident = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+/// Bind time targets of the types optimised on the grid: a multiple of harmonic coordinates' bind on the
+/// same grid, and seconds at grid 64.
+struct GridTarget {
+  CoordKind kind;
+  double ratio, seconds_at_64;
+};
+
+/// The grid types (coord_types.h: on_grid) on each of `grids`: one bind each in a fresh process, its wall
+/// time and its peak memory above the process's at the start; the optimised types against harmonic.
+void bench_grid_types(const std::string& name, const Mesh& character, const Mesh& cage, int threads,
+                      const std::vector<int>& grids) {
+  const std::vector<GridTarget> targets = {{CoordKind::BoundedBiharmonic, 5.0, 10.0},
+                                           {CoordKind::LocalBarycentric, 10.0, 20.0}};
+  std::printf("\ngrid types, %s: %ld vertices, cage %ld vertices, %d threads (one bind each, in a fresh process)\n",
+              name.c_str(), character.vertex_count(), cage.vertex_count(), threads);
+  const CoordParams saved = g_params;
+  for (int grid : grids) {
+    g_params[CoordParamId::Grid] = grid;
+    double harmonic = 0;
+    for (const CoordType& type : coord_types()) {
+      if (!type.on_grid) continue;
+      double seconds = 0, peak = 0;
+      const bool ok = in_fresh_process(
+          [&](double& wall, double& mb) {
+            const double base = current_rss_mb();
+            Binding b;
+            const BindSample one = bind_once(character, cage, type.kind, threads, b);
+            wall = one.seconds;
+            mb = peak_rss_mb() - base;
+            return static_cast<bool>(one.status);
+          },
+          seconds, peak);
+      if (!ok) {
+        std::printf("  grid %3d %-8s bind failed\n", grid, type.token);
+        continue;
+      }
+      if (type.kind == CoordKind::Harmonic) harmonic = seconds;
+      std::printf("  grid %3d %-8s bind %8.3f s, peak memory %6.0f MB", grid, type.token, seconds, peak);
+      for (const GridTarget& t : targets)
+        if (t.kind == type.kind) {
+          if (harmonic > 0)
+            std::printf("  [%.2fx harmonic <= %.0fx: %s]", seconds / harmonic, t.ratio, verdict(seconds <= t.ratio * harmonic));
+          if (grid == 64) std::printf(" [<= %.0f s: %s]", t.seconds_at_64, verdict(seconds <= t.seconds_at_64));
+        }
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+  }
+  g_params = saved;
+}
+
 int run_csv(const std::string& mesh_path, const std::string& cage_path, const std::string& coords, int threads,
             int repeat) {
   Mesh character, cage;
@@ -499,7 +568,8 @@ int main(int argc, char** argv) {
   CLI::App app{"cagelab-bench: binding and deformation timings of every coordinate type"};
   std::string mesh, cage, coords = "mvc";
   int threads = 0, repeat = 0;
-  bool csv = false, quick = false;
+  bool csv = false, quick = false, grid_types = false;
+  std::vector<int> grids;
   app.add_option("--mesh", mesh, "Character mesh (.obj .off .ply) for a single-pair run");
   app.add_option("--cage", cage, "Closed triangle cage for a single-pair run");
   app.add_option("--coords", coords, coord_tokens() + " (single-pair run)");
@@ -510,6 +580,11 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "Binds per measurement (default 5, 3 with --quick)")->check(CLI::Range(1, 1000));
   app.add_flag("--csv", csv, "Print one CSV row per bind (single-pair run)");
   app.add_flag("--quick", quick, "Small scenes only, a few seconds");
+  app.add_flag("--grid-types", grid_types,
+               "Only the grid types on a 50k-vertex character in a 158-vertex cage, on the --grids");
+  app.add_option("--grids", grids, "Grids of the grid types' section (default 32,64,128; 16,32 with --quick)")
+      ->delimiter(',')
+      ->check(CLI::Range(8, 256));
   CLI11_PARSE(app, argc, argv);
 
   if (!mesh.empty() || !cage.empty() || csv) {
@@ -526,6 +601,16 @@ int main(int argc, char** argv) {
               repeat);
   const Mesh cage160 = uv_cage(13, 13);  // 158 vertices, 312 faces
   const Mesh cage500 = uv_cage(21, 25);  // 502 vertices, 1000 faces
+  if (grids.empty()) grids = quick ? std::vector<int>{16, 32} : std::vector<int>{32, 64, 128};
+  const auto grid_section = [&] {
+    const long n = quick ? 5000 : 50000;
+    bench_grid_types("generated blob " + std::to_string(n / 1000) + "k in 158-vertex cage", blob_character(n),
+                     cage160, nt, grids);
+  };
+  if (grid_types) {
+    grid_section();
+    return 0;
+  }
   std::vector<Scene> scenes;
   if (quick) {
     scenes.push_back({"generated blob 5k in 160-vertex cage", blob_character(5000), cage160});
@@ -554,6 +639,7 @@ int main(int argc, char** argv) {
       scenes.push_back(std::move(q));
   }
   for (const Scene& s : scenes) bench_scene(s, nt, repeat, true, quick);
+  grid_section();
   std::printf("\npeak memory (ru_maxrss): %.0f MB\n", peak_rss_mb());
   bench_files_and_checks(scenes.front(), quick ? 20000 : 200000, quick ? 100 : 500, nt);
   // One pose of a 640k-vertex character in a cage of 780 faces, stored and streamed.

@@ -107,6 +107,7 @@ void print_json(const std::vector<CompareRow>& rows, const CompareArgs& a, const
     for (const ComparisonGuarantee& g : comparison_guarantees(r.kind)) o[g.key] = holds_word(g.holds);
     j["rows"].push_back(std::move(o));
   }
+  j["notes"] = comparison_notes(rows);
   std::cout << j.dump(2) << "\n";
 }
 
@@ -135,12 +136,19 @@ int run_compare(const CompareArgs& a) {
   if (!s) return fail(s);
   print_warnings(s);
 
-  if (a.json)
+  // The notes (locality ranking, types that are not linearly precise) follow a table after a blank
+  // line; beside CSV they go to stderr, and JSON holds them as "notes".
+  const std::vector<std::string> notes = comparison_notes(rows);
+  if (a.json) {
     print_json(rows, a, character, cage);
-  else if (a.csv)
+  } else if (a.csv) {
     print_csv(rows);
-  else
+    for (const std::string& n : notes) std::cerr << "cagelab: note: " << n << "\n";
+  } else {
     print_table(rows);
+    if (!notes.empty()) std::cout << "\n";
+    for (const std::string& n : notes) std::cout << n << "\n";
+  }
   return 0;
 }
 

@@ -64,7 +64,8 @@ check "order follows --coords" test "$(tail -n +2 "$tmp/rest.csv" | cut -d, -f1 
 
 # ---- table and JSON ----
 "$exe" compare "${scene[@]}" --coords mvc,harmonic --grid 16 > "$tmp/table.txt" 2> /dev/null
-check "table: header and one line per type" test "$(wc -l < "$tmp/table.txt")" -eq 3
+check "table: header and one line per type" test "$(awk 'NF == 0 { exit } { n++ } END { print n }' "$tmp/table.txt")" -eq 3
+check "table: the locality ranking follows" grep -q "^locality (share of vertices" "$tmp/table.txt"
 check "table: header names the columns" grep -q "^coords *bind_seconds *weight_bytes *min_weight" "$tmp/table.txt"
 "$exe" compare "${scene[@]}" --coords mvc,harmonic --grid 16 --pose "$data/pose.obj" --json > "$tmp/out.json" 2> /dev/null
 check "JSON written" grep -q '"locality_falloff_profile"' "$tmp/out.json"
@@ -81,6 +82,19 @@ assert len(rows[0]["locality_falloff_profile"]) == 10
 else
   echo "note: python3 is not on PATH; the JSON was not parsed"
 fi
+# ---- the optimised grid types: guarantees, notes ----
+"$exe" compare "${scene[@]}" --coords mvc,harmonic,bbw,lbc --grid 16 --threads 2 --csv > "$tmp/grid.csv" 2> "$tmp/grid.err"
+check "compare with bbw and lbc succeeds" test $? -eq 0
+check "bbw is not linearly precise" holds "$tmp/grid.csv" bbw linear_precision 'x == "no"'
+check "lbc is linearly precise to the grid" holds "$tmp/grid.csv" lbc linear_precision 'x == "approx"'
+check "bbw and lbc are non-negative" bash -c "$(declare -f field holds); holds '$tmp/grid.csv' bbw min_weight 'x >= 0' && holds '$tmp/grid.csv' lbc min_weight 'x >= 0'"
+check "lbc reproduces the rest pose to the grid's accuracy" holds "$tmp/grid.csv" lbc rest_error 'x < 0.05'
+check "CSV: the notes go to stderr" grep -q "^cagelab: note: bbw is not linearly precise" "$tmp/grid.err"
+"$exe" compare "${scene[@]}" --coords mvc,harmonic,bbw,lbc --grid 16 --threads 2 > "$tmp/grid.txt" 2> /dev/null
+check "table: bbw's missing linear precision is said" grep -q "^bbw is not linearly precise" "$tmp/grid.txt"
+check "table: the locality ranking lists the four types" \
+  bash -c "grep '^locality' '$tmp/grid.txt' | grep mvc | grep harmonic | grep bbw | grep -q lbc"
+
 "$exe" compare "${scene[@]}" --coords mvc --csv --json > /dev/null 2>&1
 check "--csv and --json exclude each other" test $? -ne 0
 

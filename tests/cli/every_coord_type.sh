@@ -49,7 +49,7 @@ for t in "${types[@]}"; do
   check "$t: weights" "$exe" weights "${scene[@]}" --coords "$t" "${params[@]}" -o "$d/w.txt"
   want=$(width "$t")
   case "$t" in
-    mvc | harmonic) check "$t: one column per cage vertex" test "$want" = "$nc" ;;
+    mvc | harmonic | bbw | lbc) check "$t: one column per cage vertex" test "$want" = "$nc" ;;
     green) check "green: one column per cage vertex and one per face" test "$want" = "$((nc + nf))" ;;
   esac
   check "$t: weights file has $nv lines" test "$(wc -l < "$d/w.txt")" -eq "$nv"

@@ -9,8 +9,10 @@
 ///                                  [&](CoordKind k, Binding& b) { return bind(character, cage, k, b); }, rows);
 ///   for (const ComparisonNumber& n : comparison_numbers(rows[0])) ...   // "min_weight", ...
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -110,6 +112,42 @@ struct ComparisonGuarantee {
 inline std::array<ComparisonGuarantee, 3> comparison_guarantees(CoordKind kind) {
   const CoordType& t = coord_type(kind);
   return {{{"non_negative", t.non_negative}, {"linear_precision", t.linear_precision}, {"interpolating", t.interpolating}}};
+}
+
+/// What a comparison shows beyond its numbers, one sentence each: the types ranked by locality (the share
+/// of vertices with weight > 0.01 per handle, most local first, with how many of the others each is more
+/// local than) and the types that are not linearly precise with their rest error. Empty for no rows.
+inline std::vector<std::string> comparison_notes(const std::vector<CoordComparison>& rows) {
+  std::vector<std::string> notes;
+  auto num = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", x);
+    return std::string(b);
+  };
+  if (rows.size() >= 2) {
+    std::vector<const CoordComparison*> order;
+    for (const CoordComparison& r : rows) order.push_back(&r);
+    std::stable_sort(order.begin(), order.end(), [](const CoordComparison* a, const CoordComparison* b) {
+      return a->metrics.locality_support_share < b->metrics.locality_support_share;
+    });
+    std::string line = "locality (share of vertices with weight > 0.01 per handle; lower is more local):";
+    for (size_t i = 0; i < order.size(); ++i)
+      line += std::string(i ? "," : "") + " " + coord_kind_name(order[i]->kind) + " " +
+              num(order[i]->metrics.locality_support_share);
+    notes.push_back(line);
+    const CoordComparison* best = order.front();
+    std::string than;
+    for (size_t i = 1; i < order.size(); ++i)
+      if (order[i]->metrics.locality_support_share > best->metrics.locality_support_share)
+        than += std::string(than.empty() ? "" : ", ") + coord_kind_name(order[i]->kind);
+    if (!than.empty()) notes.push_back(std::string(coord_kind_name(best->kind)) + " is the most local: more than " + than);
+  }
+  for (const CoordComparison& r : rows)
+    if (coord_type(r.kind).linear_precision == Holds::No && !coord_type(r.kind).face_terms)
+      notes.push_back(std::string(coord_kind_name(r.kind)) +
+                      " is not linearly precise: it does not reproduce the character at rest (rest_error " +
+                      num(r.rest_error) + " of the bounding box diagonal)");
+  return notes;
 }
 
 }  // namespace cagelab
