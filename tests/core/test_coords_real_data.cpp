@@ -51,7 +51,7 @@ Mesh load_character(const std::string& rel) {
   return m;
 }
 
-Mesh load(const std::string& rel) {
+Mesh load_real_mesh(const std::string& rel) {
   Mesh m;
   const Status s = read_mesh(cagelab_test::shared_data(rel), m);
   INFO(s.message);
@@ -86,7 +86,7 @@ TEST_CASE("real data: rest reproduction and finite poses on every triangle cage"
   CAGELAB_REQUIRE_SHARED_DATA();
   for (const Pair& p : kTriangleCages) {
     const Mesh character = load_character(p.character);
-    const Mesh cage = load(p.cage);
+    const Mesh cage = load_real_mesh(p.cage);
     REQUIRE(signed_volume(cage) > 0);  // outward faces
     for (CoordKind kind : {CoordKind::MeanValue, CoordKind::Green}) {
       INFO(p.character << " in " << p.cage << " with " << coord_kind_name(kind));
@@ -97,7 +97,7 @@ TEST_CASE("real data: rest reproduction and finite poses on every triangle cage"
       // coordinates are checked where the cage encloses the character.
       CHECK(rest_error(b, character, cage, kind == CoordKind::Green) <= 1e-10);
       if (p.pose) {
-        const Mesh pose = load(p.pose);
+        const Mesh pose = load_real_mesh(p.pose);
         REQUIRE(pose.V.rows() == cage.V.rows());
         REQUIRE(pose.F == cage.F);
         const Eigen::MatrixXd D = b.deform(pose.V);
@@ -115,11 +115,11 @@ TEST_CASE("real data: quad cages split at load bind and reproduce the rest pose"
   CAGELAB_REQUIRE_SHARED_DATA();
   for (const Pair& p : kQuadCages) {
     const Mesh character = load_character(p.character);
-    const Mesh cage = load(p.cage);
+    const Mesh cage = load_real_mesh(p.cage);
     CHECK(cage.triangulated);
     CHECK(cage.F.rows() > cage.polygon_count);
     REQUIRE(signed_volume(cage) > 0);
-    const Mesh pose = load(p.pose);
+    const Mesh pose = load_real_mesh(p.pose);
     REQUIRE(pose.F == cage.F);  // split the same way
     for (CoordKind kind : {CoordKind::MeanValue, CoordKind::Green}) {
       INFO(p.character << " in " << p.cage << " with " << coord_kind_name(kind));

@@ -2,7 +2,8 @@
 /// A Galerkin multigrid solver for SPD systems on the nodes of a regular 3D grid, used as the
 /// preconditioner of a block conjugate gradient: K right-hand sides are solved together, so that every
 /// sparse matrix read serves K values. The grid-based coordinate types (harmonic.h) solve one system per
-/// cage vertex with it.
+/// cage vertex with it; the optimised ones (bounded_biharmonic.h, local_barycentric.h) precondition
+/// their own operators with it (pcg_solve), warm-started.
 ///
 ///   multigrid::Multigrid mg;
 ///   multigrid::build_multigrid(grid, unknown_nodes, A, mg);     // once per operator
