@@ -81,6 +81,11 @@ for t in "${types[@]}"; do
   fi
 done
 
+# Local barycentric coordinates' weighting scheme reaches the solver, by name; an unknown name is refused.
+check "lbc: --weighting constant" "$exe" weights "${scene[@]}" --coords lbc --grid 12 --weighting constant -o "$tmp/lbc/wc.txt"
+check "lbc: --weighting changes the weights" bash -c "! cmp -s '$tmp/lbc/w12.txt' '$tmp/lbc/wc.txt'"
+check "lbc: --weighting nosuch is refused" bash -c "! '$exe' weights ${scene[*]} --coords lbc --weighting nosuch -o '$tmp/x.txt'"
+
 # An unknown type is refused by every command, naming the table's types.
 for cmd in weights deform export-frames export-gltf compare snapshot render; do
   extra=()
