@@ -49,7 +49,7 @@ for t in "${types[@]}"; do
   check "$t: weights" "$exe" weights "${scene[@]}" --coords "$t" "${params[@]}" -o "$d/w.txt"
   want=$(width "$t")
   case "$t" in
-    mvc | harmonic) check "$t: one column per cage vertex" test "$want" = "$nc" ;;
+    mvc | harmonic | bbw | lbc) check "$t: one column per cage vertex" test "$want" = "$nc" ;;
     green) check "green: one column per cage vertex and one per face" test "$want" = "$((nc + nf))" ;;
   esac
   check "$t: weights file has $nv lines" test "$(wc -l < "$d/w.txt")" -eq "$nv"
@@ -80,6 +80,11 @@ for t in "${types[@]}"; do
     check "$t: --grid changes the weights" bash -c "! cmp -s '$tmp/$t/w.txt' '$tmp/$t/w12.txt'"
   fi
 done
+
+# Local barycentric coordinates' weighting scheme reaches the solver, by name; an unknown name is refused.
+check "lbc: --weighting constant" "$exe" weights "${scene[@]}" --coords lbc --grid 12 --weighting constant -o "$tmp/lbc/wc.txt"
+check "lbc: --weighting changes the weights" bash -c "! cmp -s '$tmp/lbc/w12.txt' '$tmp/lbc/wc.txt'"
+check "lbc: --weighting nosuch is refused" bash -c "! '$exe' weights ${scene[*]} --coords lbc --weighting nosuch -o '$tmp/x.txt'"
 
 # An unknown type is refused by every command, naming the table's types.
 for cmd in weights deform export-frames export-gltf compare snapshot render; do
