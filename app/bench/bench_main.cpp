@@ -482,11 +482,12 @@ void bench_grid_types(const std::string& name, const Mesh& character, const Mesh
       double seconds = 0, peak = 0;
       const bool ok = in_fresh_process(
           [&](double& wall, double& mb) {
+            app::reset_peak_memory();
             const double base = current_rss_mb();
             Binding b;
             const BindSample one = bind_once(character, cage, type.kind, threads, b);
             wall = one.seconds;
-            mb = peak_rss_mb() - base;
+            mb = app::peak_memory_mb() - base;
             return static_cast<bool>(one.status);
           },
           seconds, peak);

@@ -19,20 +19,8 @@
 #include "cagelab/weights_io.h"
 
 namespace cagelab::app {
-namespace {
 
-using StreamClock = std::chrono::steady_clock;
-
-double stream_seconds_since(StreamClock::time_point t0) {
-  return std::chrono::duration<double>(StreamClock::now() - t0).count();
-}
-
-/// User + system CPU seconds of this process.
-double stream_cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 /// Peak resident memory of this process since the last reset_peak_memory, in MB (VmHWM).
 double peak_memory_mb() {
@@ -49,8 +37,22 @@ double peak_memory_mb() {
   return -1.0;
 }
 
-/// Starts the peak memory (VmHWM) again from the current resident set.
-void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+namespace {
+
+using StreamClock = std::chrono::steady_clock;
+
+double stream_seconds_since(StreamClock::time_point t0) {
+  return std::chrono::duration<double>(StreamClock::now() - t0).count();
+}
+
+/// User + system CPU seconds of this process.
+double stream_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+
 
 /// A closed-ish surface of about `n` vertices (a grid of rings) with coordinates at full precision:
 /// the kind of text a scanned character is.

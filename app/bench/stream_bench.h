@@ -8,6 +8,12 @@
 
 namespace cagelab::app {
 
+/// Starts the peak memory (VmHWM) again from the current resident set (a forked child inherits its
+/// parent's peak).
+void reset_peak_memory();
+/// Peak resident memory of this process since the last reset_peak_memory, in MB (VmHWM).
+double peak_memory_mb();
+
 /// Runs a measurement in a fresh child process and returns its two numbers (false when it failed).
 using ChildRunner =
     std::function<bool(const std::function<bool(double& a, double& b)>& measure, double& a, double& b)>;

@@ -33,8 +33,10 @@ done
 
 # Every type of the table is timed at least once.
 for coords in $("$1" coords --tokens); do
-  [ "$(grep -cE "^  $coords +bind (first|failed)" <<<"$quick")" -ge 1 ] || { echo "FAIL: --quick has no $coords line"; exit 1; }
-  ! grep -qE "^  $coords +bind failed" <<<"$quick" || { echo "FAIL: --quick: $coords failed"; exit 1; }
+  # (the types optimised on a grid are timed in the grid section: "  grid  16 bbw      bind ...")
+  [ "$(grep -cE "^  (grid +[0-9]+ )?$coords +bind +(first|failed|[0-9])" <<<"$quick")" -ge 1 ] ||
+    { echo "FAIL: --quick has no $coords line"; exit 1; }
+  ! grep -qE "^  (grid +[0-9]+ )?$coords +bind failed" <<<"$quick" || { echo "FAIL: --quick: $coords failed"; exit 1; }
 done
 
 grep -qE "^  weights 10000 x 1000 \([0-9]+ MB of text\): write .* read .* MB per CPU second\) \[read >= 400 MB/s: (PASS|MISS)\]$" <<<"$quick" ||

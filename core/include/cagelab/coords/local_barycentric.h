@@ -193,9 +193,14 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
   const int max_iter = settings.max_iterations > 0 ? settings.max_iterations : kLbcMaxIterations;
   const double tol = settings.tolerance > 0 ? settings.tolerance : kLbcTolerance;
   const double rho = kLbcRho;
-  // The affine constraints K w = [x; 1] and the projection onto null(K).
+  // The affine constraints K w = [x; 1] and the projection onto null(K), in the frame centred on the
+  // cage's box with its longest side 1: K Kᵀ then has entries near 1 at any scale of the scene.
+  Eigen::Vector3d lo = sys.C.front(), hi = sys.C.front();
+  for (const Eigen::Vector3d& c : sys.C) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double unit = 1.0 / std::max((hi - lo).maxCoeff(), std::numeric_limits<double>::min());
   Eigen::MatrixXd Km(4, nC);
-  for (long j = 0; j < nC; ++j) Km.col(j) << sys.C[static_cast<size_t>(j)], 1.0;
+  for (long j = 0; j < nC; ++j) Km.col(j) << (sys.C[static_cast<size_t>(j)] - centre) * unit, 1.0;
   const Eigen::Matrix4d KKt = Km * Km.transpose();
   const Eigen::FullPivLU<Eigen::Matrix4d> lu(KKt);
   if (lu.rank() < 4) return Status::error(std::string(kLbcName) + ": the cage's vertices are coplanar");
@@ -204,7 +209,7 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
     int i, j, k;
     sys.g.coords(sys.unk_node[static_cast<size_t>(u)], i, j, k);
     Eigen::Vector4d b;
-    b << sys.g.position(i, j, k), 1.0;
+    b << (sys.g.position(i, j, k) - centre) * unit, 1.0;
     return b;
   };
   auto project_rows = [&](Fields& F, bool affine) {  // rows onto null(K), or onto the affine set
