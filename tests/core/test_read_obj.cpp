@@ -206,6 +206,61 @@ TEST_CASE("OBJ: errors name the line; the output is unchanged", "[io]") {
   }
 }
 
+TEST_CASE("OBJ: a text parsed in pieces gives what one pass gives", "[io]") {
+  // Big files are cut at line starts and parsed in parallel: every cut must give the same mesh, or the
+  // same first error with the same line.
+  std::mt19937 rng(5);
+  std::string big;
+  const char* ends[] = {"\n", "\r\n", "\r"};
+  int nv = 0;
+  for (int i = 0; i < 600; ++i) {
+    const std::string end = ends[rng() % 3];
+    const int r = int(rng() % 10);
+    if (r < 4 || nv < 5) {
+      big += "v " + std::to_string(rng() % 1000) + ".25 " + std::to_string(i) + " -" + std::to_string(rng() % 7) + end;
+      ++nv;
+    } else if (r < 6) {
+      big += "f " + std::to_string(1 + rng() % nv) + " " + std::to_string(1 + rng() % nv) + "/2 -1" + end;
+    } else if (r < 7) {
+      big += "f -1 -2 -3 -4" + end;  // a quad
+    } else if (r < 8) {
+      big += "  f 1 2 3 4 5" + end;  // a polygon, indented
+    } else {
+      big += (r == 8 ? "# v 1 2 3" : "vn 0 0 1") + end;
+    }
+  }
+  const std::string t = kTetra;
+  const std::vector<std::string> texts = {
+      big,
+      big + "f 1 2 " + std::to_string(nv + 1) + "\n" + big,  // forward index out of range, found at the end
+      big + "v 1 2 zz\n" + big + "f 0 1 2\n",                // the first of two errors wins
+      big + "f 1 -" + std::to_string(nv + 1) + " 2\n" + big,  // relative index out of range, late
+      t + "f 1 2 3\nf 1 2 4\n",
+      t + "f 1 2 3\nf 1 2\n",
+      "v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r",
+      "",
+  };
+  for (const std::string& text : texts) {
+    Mesh one = sentinel();
+    const Status s1 = cagelab::io_detail::parse_obj_text(text, "mem.obj", one, 1);
+    for (size_t pieces = 2; pieces <= 9; ++pieces) {
+      INFO(text.substr(0, 60) << " in " << pieces << " pieces");
+      Mesh m = sentinel();
+      const Status s = cagelab::io_detail::parse_obj_text(text, "mem.obj", m, pieces);
+      CHECK(s.ok == s1.ok);
+      CHECK(s.message == s1.message);
+      CHECK(same(m, one));
+      CHECK(m.Q == one.Q);
+      CHECK(m.QF == one.QF);
+      CHECK(m.large_polygons == one.large_polygons);
+    }
+  }
+  Mesh m;
+  REQUIRE(cagelab::io_detail::parse_obj_text(big, "mem.obj", m, 1));
+  CHECK(m.V.rows() == nv);
+  CHECK(m.Q.rows() > 0);
+}
+
 TEST_CASE("OBJ: a 10 MB line neither crashes nor floods the message", "[io]") {
   const std::string big(10u << 20, '7');
   {

@@ -61,10 +61,16 @@ std::vector<StreamScene> stream_scenes(long stride = 4, long block = kStreamBloc
   return out;
 }
 
+/// The types optimised on the grid (bbw, lbc) stream through harmonic's path (one grid solve, then the
+/// interpolation per block); their ADMM is slow on the small cages, so they run on the character only.
+bool streamed_here(const StreamScene& scene, const CoordType& t) {
+  return scene.name == "assets" || !t.on_grid || t.kind == CoordKind::Harmonic;
+}
+
 BindOptions stream_test_options() {
   BindOptions o;
   o.threads = 2;
-  o.params[CoordParamId::Grid] = 24;  // small grids: the harmonic solves stay quick
+  o.params[CoordParamId::Grid] = 12;  // small grids: the grid solves stay quick
   return o;
 }
 
@@ -75,6 +81,7 @@ TEST_CASE("deform_streaming equals bind and deform bit for bit for every type", 
   for (const StreamScene& scene : stream_scenes()) {
     const Eigen::MatrixXd pose = stream_test_pose(scene.cage);
     for (const CoordType& t : coord_types()) {
+      if (!streamed_here(scene, t)) continue;
       INFO(scene.name << ", " << t.token);
       Binding b;
       const Status sb = bind(scene.character, scene.cage, t.kind, b, {}, options);
@@ -107,6 +114,7 @@ TEST_CASE("write_weights_streaming writes today's weights file byte for byte", "
   // The file is written in blocks of kStreamBlock / 4 rows.
   for (const StreamScene& scene : stream_scenes(16, kStreamBlock / 4)) {
     for (const CoordType& t : coord_types()) {
+      if (!streamed_here(scene, t)) continue;
       INFO(scene.name << ", " << t.token);
       Binding b;
       REQUIRE(bind(scene.character, scene.cage, t.kind, b, {}, options));

@@ -39,6 +39,16 @@ struct PolygonFaces {
       triangles.push_back(static_cast<int>(corners[k + 1]));
     }
   }
+
+  /// Adds the polygons of `more` after these (as if added here one by one).
+  void append(const PolygonFaces& more) {
+    const int rows = static_cast<int>(triangles.size() / 3);
+    triangles.insert(triangles.end(), more.triangles.begin(), more.triangles.end());
+    for (size_t q = 0; q < more.quads.size(); ++q) quads.push_back(more.quads[q] + (q % 5 == 4 ? rows : 0));
+    polygons += more.polygons;
+    large += more.large;
+    split = split || more.split;
+  }
 };
 
 /// The readers' common tail: the mesh of V (#V×3) and `faces`, moved into `out`. Fails, naming the
