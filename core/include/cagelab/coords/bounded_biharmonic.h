@@ -24,10 +24,11 @@
 /// threads; (A + √ρ I)² is spectrally close to LᵀL + ρI. The start is
 /// the harmonic solution (feasible). The result is z: every node's weights are exactly on the simplex,
 /// so W ≥ 0, W ≤ 1 and rows sum to 1 after the trilinear interpolation (which is then normalised).
-/// Cost: a harmonic solve, then per ADMM iteration and handle block two V-cycles and two products with
-/// LᵀL, and a simplex projection per node (tens of iterations); memory: three copies of the
-/// fields (x, z, u: #unknowns × #C doubles each). Per-handle bounded solves would keep one copy but need
-/// an active set per handle (no shared operator) and lose the partition of unity until normalised.
+/// Cost: a harmonic solve, then per ADMM iteration and handle block two V-cycles and one product with
+/// LᵀL (the step keeps (LᵀL + ρI) x up to date), and a simplex projection per node (tens of
+/// iterations); memory: four copies of the fields (x, z, u and (LᵀL + ρI) x: #unknowns × #C doubles
+/// each). Per-handle bounded solves would keep one copy but need an active set per handle (no shared
+/// operator) and lose the partition of unity until normalised.
 ///
 /// Properties: non-negative and bounded by 1 exactly, partition of unity exactly, the hat functions on
 /// the cage to the grid's accuracy. Not linearly precise: W·C ≠ V at rest in general (the paper's
@@ -51,7 +52,7 @@ using namespace grid_weights_detail;
 constexpr const char* kBbwName = "bounded biharmonic weights";
 constexpr int kBbwMaxIterations = 400;
 constexpr double kBbwTolerance = 1e-4;
-constexpr double kBbwRho = 0.5;    ///< ADMM penalty (LᵀL has eigenvalues in (0, ~150))
+constexpr double kBbwRho = 0.05;   ///< ADMM penalty: small, as LᵀL is small on smooth fields (its spectrum: 0 … ~150)
 constexpr double kBbwAlpha = 1.6;  ///< over-relaxation
 
 /// Euclidean projection of v (n values) onto the probability simplex, in place (Held, Wolfe, Crowder;
@@ -133,10 +134,26 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
   const Status ms = shifted_multigrid(sys, A, std::sqrt(rho), 1, kBbwName, mg);
   if (!ms) return ms;
   const int solvers = int(std::min<long>(threads, nblk));
-  std::vector<MgWork<K>> work;
-  for (int t = 0; t < solvers; ++t) work.emplace_back(mg);
+  // Per solving thread: the V-cycle's and the step's scratch, and the products' temporaries.
+  struct XWork {
+    MgWork<K> mg;
+    StepWork<K> step;
+    Block<K> B, A_P, E_P, Et_E_P, mid;
+  };
+  std::vector<XWork> xw;
+  for (int t = 0; t < solvers; ++t) xw.push_back({MgWork<K>(mg), {}, {}, {}, {}, {}, {}});
+  const auto apply = [&](XWork& w, const Block<K>& P, Block<K>& QP) {  // QP = (LᵀL + ρI) P
+    w.A_P.noalias() = A * P;
+    QP.noalias() = A * w.A_P;
+    w.E_P.noalias() = E * P;
+    w.Et_E_P.noalias() = Et * w.E_P;
+    QP += w.Et_E_P + rho * P;
+  };
+  Fields QX = zero_fields(nU, nC);  // (LᵀL + ρI) X, kept up to date by the descent steps
+  for_handle_blocks(nC, solvers, [&](long blk, int worker) {
+    apply(xw[static_cast<size_t>(worker)], X[static_cast<size_t>(blk)], QX[static_cast<size_t>(blk)]);
+  });
   Fields Z = X, U = zero_fields(nU, nC);
-  std::atomic<bool> stop{false};
   // Residual sums per chunk of nodes (not per thread): the results do not depend on the thread count.
   constexpr long chunk = 512;
   std::vector<double> primal_part(static_cast<size_t>((nU + chunk - 1) / chunk)), dual_part(primal_part.size());
@@ -148,24 +165,18 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
       return Status::error("cancelled");
     // x-update, block by block of handles.
     for_handle_blocks(nC, solvers, [&](long blk, int worker) {
+      XWork& w = xw[static_cast<size_t>(worker)];
+      const size_t b = static_cast<size_t>(blk);
       const long j0 = blk * K, cols = std::min<long>(K, nC - j0);
-      Block<K> B = rho * (Z[static_cast<size_t>(blk)] - U[static_cast<size_t>(blk)]);
+      w.B.noalias() = rho * (Z[b] - U[b]);
       for (long c = 0; c < cols; ++c)
-        for (Eigen::SparseMatrix<double>::InnerIterator e(F, j0 + c); e; ++e) B(e.row(), c) += e.value();
-      Block<K> tmp(nU, K), tmpE(E.rows(), K), tmp2(nU, K);
-      const auto apply = [&](const Block<K>& P, Block<K>& QP) {
-        tmp.noalias() = A * P;
-        QP.noalias() = A * tmp;
-        tmpE.noalias() = E * P;
-        tmp2.noalias() = Et * tmpE;
-        QP += tmp2 + rho * P;
-      };
-      Block<K> mid(nU, K);
-      const auto precondition = [&](const Block<K>& R, Block<K>& Zp) {
-        vcycle<K>(mg, R, mid, work[static_cast<size_t>(worker)]);
-        vcycle<K>(mg, mid, Zp, work[static_cast<size_t>(worker)]);
-      };
-      pcg_solve<K>(apply, precondition, B, X[static_cast<size_t>(blk)], false, 1e-6, 1, stop);
+        for (Eigen::SparseMatrix<double>::InnerIterator e(F, j0 + c); e; ++e) w.B(e.row(), c) += e.value();
+      descent_step<K>([&](const Block<K>& P, Block<K>& QP) { apply(w, P, QP); },
+                      [&](const Block<K>& R, Block<K>& Zp) {
+                        vcycle<K>(mg, R, w.mid, w.mg);
+                        vcycle<K>(mg, w.mid, Zp, w.mg);
+                      },
+                      w.B, X[b], QX[b], w.step);
     });
     // z- and u-updates, node by node.
     parallel_blocks(nU, chunk, threads, {}, [&](long u0, long u1, int) {

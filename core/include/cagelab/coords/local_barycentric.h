@@ -24,12 +24,13 @@
 ///   GᵀG the 7-point Laplacian A of the unknowns and Π the per-node projection onto null(K) (which
 ///   commutes with the per-handle operator, as the paper's null-space basis does).
 /// One operator A + I for every handle (well conditioned), solved inexactly by one step of block CG
-/// warm-started from the previous iterate and preconditioned by one V-cycle of a multigrid hierarchy shared by all handles and threads. The start
+/// (multigrid::descent_step) warm-started from the previous iterate and preconditioned by one V-cycle of
+/// a multigrid hierarchy shared by all handles and threads. The start
 /// is the harmonic solution made affine (the paper starts from harmonic coordinates too).
 /// Cost: a harmonic solve, the geodesic distances (one shortest-path search per cage vertex, unless the
 /// weighting is constant), then per ADMM iteration and handle block a few V-cycles and a pass over the
-/// node gradients; memory: the fields w, d2 and the right-hand sides (#unknowns × #C doubles each), the
-/// gradient duals d1 (3 × #domain nodes × #C) and the weights ω (floats, #domain nodes × #C).
+/// node gradients; memory: the fields w, (A + I) w, d2 and the right-hand sides (#unknowns × #C doubles
+/// each), the gradient duals d1 and the weights ω (floats, 3 × and 1 × #domain nodes × #C).
 ///
 /// Properties: W ≥ 0, partition of unity exactly (rows are normalised after interpolation), linear
 /// reproduction and the hat functions on the cage to the grid's accuracy (exact at the nodes up to the
@@ -40,10 +41,10 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <numeric>
-#include <queue>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,7 +64,7 @@ using namespace grid_weights_detail;
 constexpr const char* kLbcName = "local barycentric coordinates";
 constexpr int kLbcMaxIterations = 500;
 constexpr double kLbcTolerance = 5e-4;
-constexpr double kLbcRho = 3.0;  ///< ADMM penalty: shrinkage threshold ω/ρ against unit-spaced differences
+constexpr double kLbcRho = 2.0;  ///< ADMM penalty: shrinkage threshold ω/ρ against unit-spaced differences
 
 using FloatBlock = Eigen::Matrix<float, Eigen::Dynamic, K, Eigen::RowMajor>;
 
@@ -101,11 +102,57 @@ inline LbcDomain lbc_domain(const HarmonicSystem& sys) {
 
 /// Geodesic distance inside the cage from cage vertex j to every domain node (shortest paths on the
 /// 26-neighbourhood of the domain nodes, from the nodes within two cells of the vertex).
-inline void geodesic_distance(const HarmonicSystem& sys, const LbcDomain& dom, long j, std::vector<float>& dist) {
+/// The 26-neighbourhood of the domain nodes as a graph (compressed rows: neighbour and edge length),
+/// built once for all the shortest-path searches.
+struct DomainGraph {
+  std::vector<int> start;  ///< node d's edges are start[d] … start[d + 1] − 1
+  std::vector<uint32_t> edge;  ///< neighbour << 2 | squared length in cells (1, 2 or 3): 4 bytes an edge
+  float length[4] = {0, 0, 0, 0};  ///< by squared length in cells
+};
+
+inline DomainGraph domain_graph(const HarmonicSystem& sys, const LbcDomain& dom) {
+  const Grid& g = sys.g;
+  DomainGraph graph;
+  graph.start.reserve(static_cast<size_t>(dom.size()) + 1);
+  graph.start.push_back(0);
+  graph.edge.reserve(26 * static_cast<size_t>(dom.size()));
+  for (int c = 1; c < 4; ++c) graph.length[c] = float(g.h * std::sqrt(double(c)));
+  for (long d = 0; d < dom.size(); ++d) {
+    int i, jj, k;
+    g.coords(dom.node(sys, d), i, jj, k);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = i + dx, y = jj + dy, z = k + dz;
+          if ((dx | dy | dz) == 0 || x < 0 || y < 0 || z < 0 || x >= g.n[0] || y >= g.n[1] || z >= g.n[2]) continue;
+          const int v = dom.index[static_cast<size_t>(g.index(x, y, z))];
+          if (v < 0) continue;
+          graph.edge.push_back(uint32_t(v) << 2 | uint32_t(dx * dx + dy * dy + dz * dz));
+        }
+    graph.start.push_back(int(graph.edge.size()));
+  }
+  return graph;
+}
+
+inline void geodesic_distance(const HarmonicSystem& sys, const LbcDomain& dom, const DomainGraph& graph, long j,
+                              std::vector<float>& dist) {
   const Grid& g = sys.g;
   dist.assign(static_cast<size_t>(dom.size()), std::numeric_limits<float>::infinity());
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  // Dinitz's bucketed Dijkstra: buckets as wide as the shortest edge (h), so that every node in the
+  // lowest non-empty bucket already has its final distance; an edge (at most √3·h) reaches at most three
+  // buckets ahead, so a ring of eight buckets holds every pending node.
+  const float width = float(g.h);
+  constexpr long kRing = 8;
+  std::array<std::vector<int>, kRing> ring;
+  std::vector<char> done(dist.size(), 0);
+  long pending = 0, first = std::numeric_limits<long>::max();
+  const auto bucket_of = [&](float d) { return static_cast<long>(d / width); };
+  const auto push = [&](int v, long at_least) {
+    const long bkt = std::max(at_least, bucket_of(dist[static_cast<size_t>(v)]));
+    ring[static_cast<size_t>(bkt % kRing)].push_back(v);
+    ++pending;
+    first = std::min(first, bkt);
+  };
   const Vec3 c = sys.C[static_cast<size_t>(j)];
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -119,9 +166,9 @@ inline void geodesic_distance(const HarmonicSystem& sys, const LbcDomain& dom, l
         const int d = dom.index[static_cast<size_t>(g.index(i, jj, k))];
         if (d < 0) continue;
         dist[static_cast<size_t>(d)] = float((g.position(i, jj, k) - c).norm());
-        heap.emplace(dist[static_cast<size_t>(d)], d);
+        push(d, 0);
       }
-  if (heap.empty()) {  // a vertex at the tip of a spike thinner than a cell: start from the closest node
+  if (pending == 0) {  // a vertex at the tip of a spike thinner than a cell: start from the closest node
     int best = 0;
     double best_d = std::numeric_limits<double>::infinity();
     for (long d = 0; d < dom.size(); ++d) {
@@ -131,27 +178,26 @@ inline void geodesic_distance(const HarmonicSystem& sys, const LbcDomain& dom, l
       if (e < best_d) best_d = e, best = int(d);
     }
     dist[static_cast<size_t>(best)] = float(best_d);
-    heap.emplace(float(best_d), best);
+    push(best, 0);
   }
-  while (!heap.empty()) {
-    const auto [du, u] = heap.top();
-    heap.pop();
-    if (du > dist[static_cast<size_t>(u)]) continue;
-    int i, jj, k;
-    g.coords(dom.node(sys, u), i, jj, k);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = i + dx, y = jj + dy, z = k + dz;
-          if ((dx | dy | dz) == 0 || x < 0 || y < 0 || z < 0 || x >= g.n[0] || y >= g.n[1] || z >= g.n[2]) continue;
-          const int v = dom.index[static_cast<size_t>(g.index(x, y, z))];
-          if (v < 0) continue;
-          const float nd = du + float(g.h * std::sqrt(double(dx * dx + dy * dy + dz * dz)));
-          if (nd < dist[static_cast<size_t>(v)]) {
-            dist[static_cast<size_t>(v)] = nd;
-            heap.emplace(nd, v);
-          }
+  for (long k = first; pending > 0; ++k) {
+    std::vector<int>& bucket = ring[static_cast<size_t>(k % kRing)];
+    for (const int u : bucket) {  // relaxations land in later buckets, never in this one
+      --pending;
+      if (done[static_cast<size_t>(u)]) continue;
+      done[static_cast<size_t>(u)] = 1;
+      const float du = dist[static_cast<size_t>(u)];
+      for (int e = graph.start[static_cast<size_t>(u)]; e < graph.start[static_cast<size_t>(u) + 1]; ++e) {
+        const uint32_t edge = graph.edge[static_cast<size_t>(e)];
+        const int v = int(edge >> 2);
+        const float nd = du + graph.length[edge & 3];
+        if (nd < dist[static_cast<size_t>(v)] && !done[static_cast<size_t>(v)]) {
+          dist[static_cast<size_t>(v)] = nd;
+          push(v, k + 1);
         }
+      }
+    }
+    bucket.clear();
   }
 }
 
@@ -162,9 +208,10 @@ inline std::vector<FloatBlock> tv_weights(const HarmonicSystem& sys, const LbcDo
   std::vector<FloatBlock> w(static_cast<size_t>(nblk), FloatBlock::Ones(dom.size(), K));
   cancelled = false;
   if (scheme == LbcWeighting::Constant) return w;
+  const DomainGraph graph = domain_graph(sys, dom);
   if (!run_tasks(nC, threads, progress, 0.3, 0.4, [&](long j, int, const std::atomic<bool>&) {
         std::vector<float> dist;
-        geodesic_distance(sys, dom, j, dist);
+        geodesic_distance(sys, dom, graph, j, dist);
         FloatBlock& b = w[static_cast<size_t>(j / K)];
         for (long d = 0; d < dom.size(); ++d) b(d, j % K) = dist[static_cast<size_t>(d)];
       })) {
@@ -241,7 +288,9 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
   if (!ms) return ms;
   const int solvers = int(std::min<long>(threads, nblk));
   std::vector<MgWork<K>> work;
+  std::vector<StepWork<K>> steps(static_cast<size_t>(solvers));
   for (int t = 0; t < solvers; ++t) work.emplace_back(mg);
+  const SpMatR& Af = mg.levels[0].A;  // A + I
 
   // S = w − H(x): the null-space part, from the harmonic start.
   project_rows(X, true);
@@ -250,12 +299,17 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
     for (long u = 0; u < nU; ++u) S[static_cast<size_t>(blk)].row(u) -= offset(blk, u);
   });
   const long nDom = dom.size();
-  std::vector<std::array<Block<K>, 3>> D1(static_cast<size_t>(nblk));
+  // The gradient duals in single precision: the largest fields, read and written every iteration; the
+  // tolerance is far above float's resolution, and the constraints are kept in double by S.
+  std::vector<std::array<FloatBlock, 3>> D1(static_cast<size_t>(nblk));
   for (auto& d : D1)
-    for (auto& c : d) c = Block<K>::Zero(nDom, K);
-  Fields D2 = zero_fields(nU, nC), RHS = zero_fields(nU, nC);
+    for (auto& c : d) c = FloatBlock::Zero(nDom, K);
+  Fields D2 = zero_fields(nU, nC), RHS = zero_fields(nU, nC), AS = zero_fields(nU, nC);  // AS = (A + I) S
+  for_handle_blocks(nC, threads, [&](long blk, int) {
+    AS[static_cast<size_t>(blk)].noalias() = Af * S[static_cast<size_t>(blk)];
+  });
+  std::vector<Block<K>> values(static_cast<size_t>(threads));  // w at the unknowns, per thread
   std::vector<double> primal_part(static_cast<size_t>(nblk)), dual_part(static_cast<size_t>(nblk));
-  std::atomic<bool> stop{false};
   double primal = 0, dual = 0;
   const double count = double(nU) * double(nC);
   AdmmProgress bar;
@@ -263,10 +317,11 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
     if (!report(progress, 0.4 + 0.6 * bar.fraction(it, max_iter, std::max(primal, dual), tol)))
       return Status::error("cancelled");
     // Shrinkage of the gradients, clamp of the values, and the right-hand sides, block by block.
-    for_handle_blocks(nC, threads, [&](long blk, int) {
+    for_handle_blocks(nC, threads, [&](long blk, int worker) {
       const size_t b = static_cast<size_t>(blk);
       const Block<K> hat = dirichlet_values(sys, blk);
-      Block<K> Wv(nU, K);  // w = S + H at the unknowns
+      Block<K>& Wv = values[static_cast<size_t>(worker)];  // w = S + H at the unknowns
+      Wv.resize(nU, K);
       for (long u = 0; u < nU; ++u) Wv.row(u) = S[b].row(u) + offset(blk, u);
       auto value = [&](long d) -> Eigen::Matrix<double, 1, K> {
         if (d < nU) return Wv.row(d);
@@ -281,7 +336,7 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
         if (f[0] < 0 && f[1] < 0 && f[2] < 0) continue;
         Row v[3], n2 = Row::Zero();
         for (int a = 0; a < 3; ++a) {
-          v[a] = f[a] >= 0 ? Row(value(f[a]) - value(s) + D1[b][a].row(s)) : Row(Row::Zero());
+          v[a] = f[a] >= 0 ? Row(value(f[a]) - value(s) + D1[b][a].row(s).cast<double>()) : Row(Row::Zero());
           n2 += v[a] * v[a];
         }
         const Row tau = omega[b].row(s).cast<double>().array() / rho;
@@ -290,8 +345,8 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
         for (int a = 0; a < 3; ++a) {
           if (f[a] < 0) continue;
           const Row d1 = v[a] * keep;
-          p += (d1 - D1[b][a].row(s).array()).square().sum();
-          D1[b][a].row(s) = d1.matrix();
+          p += (d1 - D1[b][a].row(s).array().cast<double>()).square().sum();
+          D1[b][a].row(s) = d1.matrix().cast<float>();
           const Row P = v[a] - 2.0 * d1;
           if (f[a] < nU) rhs.row(f[a]) += P.matrix();
           if (s < nU) rhs.row(s) -= P.matrix();
@@ -313,13 +368,10 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
     });
     project_rows(RHS, false);
     for_handle_blocks(nC, solvers, [&](long blk, int worker) {
-      const size_t b = static_cast<size_t>(blk);
-      const Block<K> before = S[b];
-      const SpMatR& Af = mg.levels[0].A;
-      pcg_solve<K>([&](const Block<K>& P, Block<K>& AP) { AP.noalias() = Af * P; },
-                   [&](const Block<K>& R, Block<K>& Zp) { vcycle<K>(mg, R, Zp, work[static_cast<size_t>(worker)]); },
-                   RHS[b], S[b], false, 1e-8, 1, stop);
-      dual_part[b] = (S[b] - before).squaredNorm();
+      const size_t b = static_cast<size_t>(blk), t = static_cast<size_t>(worker);
+      dual_part[b] = descent_step<K>([&](const Block<K>& P, Block<K>& AP) { AP.noalias() = Af * P; },
+                                     [&](const Block<K>& R, Block<K>& Zp) { vcycle<K>(mg, R, Zp, work[t]); }, RHS[b],
+                                     S[b], AS[b], steps[t]);
     });
     primal = std::sqrt(std::accumulate(primal_part.begin(), primal_part.end(), 0.0) / count);
     dual = rho * std::sqrt(std::accumulate(dual_part.begin(), dual_part.end(), 0.0) / count);

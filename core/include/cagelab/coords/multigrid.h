@@ -72,12 +72,23 @@ struct MgWork {
   }
 };
 
+/// One Gauss-Seidel sweep on x, forward or backward; `from_zero`: a forward sweep that takes x = 0 on
+/// entry without reading it (only the rows above have values yet), so x need not be cleared first.
 template <int K>
-inline void gauss_seidel(const MgLevel& l, const Block<K>& b, Block<K>& x, bool forward) {
+inline void gauss_seidel(const MgLevel& l, const Block<K>& b, Block<K>& x, bool forward, bool from_zero = false) {
   const Eigen::Index m = l.A.rows();
   const int* outer = l.A.outerIndexPtr();
   const int* inner = l.A.innerIndexPtr();
   const double* val = l.A.valuePtr();
+  if (from_zero) {  // rows of a compressed row-major matrix keep their columns in order
+    x.resize(m, K);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      Eigen::Matrix<double, 1, K> acc = b.row(i);
+      for (int k = outer[i]; k < outer[i + 1] && inner[k] < i; ++k) acc -= val[k] * x.row(inner[k]);
+      x.row(i) = acc * l.inv_diag[i];
+    }
+    return;
+  }
   for (Eigen::Index s = 0; s < m; ++s) {
     const Eigen::Index i = forward ? s : m - 1 - s;
     Eigen::Matrix<double, 1, K> acc = b.row(i);
@@ -88,25 +99,26 @@ inline void gauss_seidel(const MgLevel& l, const Block<K>& b, Block<K>& x, bool 
 }
 
 /// z = M⁻¹ r: one V-cycle from zero, forward Gauss-Seidel before and backward after each coarse
-/// correction, exact coarsest solve; hence a symmetric preconditioner.
+/// correction, exact coarsest solve; hence a symmetric preconditioner. r and z are the finest level's
+/// right-hand side and solution (not copied); they must be different blocks.
 template <int K>
 inline void vcycle(const Multigrid& mg, const Block<K>& r, Block<K>& z, MgWork<K>& w) {
-  w.b[0] = r;
   const size_t L = mg.levels.size();
+  const auto rhs = [&](size_t l) -> const Block<K>& { return l == 0 ? r : w.b[l]; };
+  const auto sol = [&](size_t l) -> Block<K>& { return l == 0 ? z : w.x[l]; };
   for (size_t l = 0; l + 1 < L; ++l) {
     const MgLevel& lv = mg.levels[l];
-    w.x[l].setZero();
-    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, w.b[l], w.x[l], true);
-    w.r[l].noalias() = w.b[l] - lv.A * w.x[l];
+    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, rhs(l), sol(l), true, s == 0);
+    if (mg.sweeps == 0) sol(l).setZero(lv.A.rows(), K);
+    w.r[l].noalias() = rhs(l) - lv.A * sol(l);
     w.b[l + 1].noalias() = lv.Pt * w.r[l];
   }
-  w.x[L - 1] = mg.coarse.solve(w.b[L - 1]);
+  sol(L - 1) = mg.coarse.solve(rhs(L - 1));
   for (size_t l = L - 1; l-- > 0;) {
     const MgLevel& lv = mg.levels[l];
-    w.x[l].noalias() += lv.P * w.x[l + 1];
-    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, w.b[l], w.x[l], false);
+    sol(l).noalias() += lv.P * w.x[l + 1];
+    for (int s = 0; s < mg.sweeps; ++s) gauss_seidel<K>(lv, rhs(l), sol(l), false);
   }
-  z = w.x[0];
 }
 
 /// Preconditioned conjugate gradients on an SPD operator, column by column (each with its own step
@@ -159,6 +171,31 @@ inline double pcg_solve(const Apply& apply, const Precondition& precondition, co
     rz = rz_new;
   }
   return rel.maxCoeff();
+}
+
+/// Scratch blocks of descent_step for one thread, kept across calls (no allocation per step).
+template <int K>
+struct StepWork {
+  Block<K> R, Z, AZ;
+};
+
+/// One preconditioned steepest-descent step on an SPD operator, column by column: X += α·M⁻¹(B − A·X)
+/// with the exact line search α (the first step of pcg_solve from X). AX must hold A·X on entry and is
+/// kept up to date from A·Z, so that a step costs one product and one preconditioning; an inexact ADMM
+/// takes one such step per iteration. Returns ‖ΔX‖² (all columns).
+template <int K, class Apply, class Precondition>
+inline double descent_step(const Apply& apply, const Precondition& precondition, const Block<K>& B, Block<K>& X,
+                           Block<K>& AX, StepWork<K>& w) {
+  using Row = Eigen::Array<double, 1, K>;
+  w.R.noalias() = B - AX;
+  precondition(w.R, w.Z);
+  apply(w.Z, w.AZ);
+  const Row rz = (w.R.array() * w.Z.array()).colwise().sum();
+  const Row zaz = (w.Z.array() * w.AZ.array()).colwise().sum();
+  const Row alpha = (zaz > 0.0).select(rz / zaz, 0.0);
+  X.noalias() += w.Z * alpha.matrix().asDiagonal();
+  AX.noalias() += w.AZ * alpha.matrix().asDiagonal();
+  return (alpha.square() * w.Z.array().square().colwise().sum()).sum();
 }
 
 /// pcg_solve on the finest operator of `mg`, preconditioned with one V-cycle, from X = 0.
