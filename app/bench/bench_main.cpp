@@ -7,9 +7,9 @@
 // Types solved on a grid (harmonic) cost a solve per cage vertex whatever the character's size: they
 // are timed, twice, on the scenes of at most 50k vertices in cages of at most 200 vertices. The types
 // optimised on the grid (bbw, lbc) are timed apart, each bind in a fresh process with its peak memory,
-// beside harmonic coordinates on the same grids (32, 64, 128; --grid-types runs only that part):
+// beside harmonic coordinates on the same grids (32, 64, 128; --only grids runs only that part):
 //
-//   cagelab-bench --grid-types [--grids 32,64,128]
+//   cagelab-bench --only grids [--grids 32,64,128]
 //
 // Times are wall-clock seconds; "ns/pair" is seconds × threads / (#vertices × #cage faces), i.e. the
 // cost of one (vertex, face) evaluation on one thread. The same figure from the process's CPU time is
@@ -545,7 +545,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cagelab-bench: binding and deformation timings of every coordinate type"};
   std::string mesh, cage, coords = "mvc";
   int threads = 0, repeat = 0;
-  bool csv = false, quick = false, grid_types = false;
+  bool csv = false, quick = false;
   std::vector<int> grids;
   app.add_option("--mesh", mesh, "Character mesh (.obj .off .ply) for a single-pair run");
   app.add_option("--cage", cage, "Closed triangle cage for a single-pair run");
@@ -562,7 +562,6 @@ int main(int argc, char** argv) {
                  "Run only these parts: binds (every type, and the cage check), grids (the grid types on the "
                  "--grids), streaming (mesh and weights files, one-pose commands), cage (generation); default: all")
       ->check(CLI::IsMember({"binds", "grids", "streaming", "cage"}));
-  app.add_flag("--grid-types", grid_types, "Only the grid types (as --only grids)");
   app.add_option("--grids", grids, "Grids of the grid types' section (default 32,64,128; 16,32 with --quick)")
       ->delimiter(',')
       ->check(CLI::Range(8, 256));
@@ -588,7 +587,6 @@ int main(int argc, char** argv) {
     bench_grid_types("generated blob " + std::to_string(n / 1000) + "k in 158-vertex cage", blob_character(n),
                      cage160, nt, grids);
   };
-  if (grid_types) only = {"grids"};
   const auto part = [&](const char* name) { return only.empty() || std::find(only.begin(), only.end(), name) != only.end(); };
   std::vector<Scene> scenes;
   if (quick) {

@@ -3,10 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "app/bench/stream_bench.h"
 #include "cagelab/cage_gen/generate_cage.h"
 
 namespace cagelab::app {
@@ -55,21 +55,6 @@ Mesh four_legged_animal(long n) {
   return m;
 }
 
-/// Resets the peak resident memory of this process (Linux: /proc/self/clear_refs); false if it cannot.
-bool reset_cage_bench_peak() {
-  std::ofstream out("/proc/self/clear_refs");
-  out << "5";
-  return static_cast<bool>(out);
-}
-
-/// Peak resident memory since the reset, in MB (VmHWM of /proc/self/status); -1 when unknown.
-double cage_bench_peak_mb() {
-  std::ifstream in("/proc/self/status");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return -1;
-}
-
 }  // namespace
 
 void bench_cage_generation(int threads, bool quick) {
@@ -81,11 +66,11 @@ void bench_cage_generation(int threads, bool quick) {
     opt.threads = threads;
     Mesh cage;
     CageGenStats st;
-    const bool reset = reset_cage_bench_peak();
+    const bool reset = reset_peak_memory();
     const auto t0 = std::chrono::steady_clock::now();
     const Status s = generate_cage(animal, opt, cage, &st);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double peak = reset ? cage_bench_peak_mb() : -1;
+    const double peak = reset ? peak_memory_mb() : -1;
     const double target = n >= 200000 ? 15.0 : n >= 50000 ? 5.0 : 0.0;
     std::printf("  %7ld vertices: %s in %.2f s (voxelise %.2f, close %.2f, surface %.2f [%ld vertices], simplify %.2f, "
                 "fit %.2f, check %.2f), peak memory %.0f MB",

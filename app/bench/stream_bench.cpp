@@ -20,7 +20,11 @@
 
 namespace cagelab::app {
 
-void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+bool reset_peak_memory() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+  return static_cast<bool>(out);
+}
 
 /// Peak resident memory of this process since the last reset_peak_memory, in MB (VmHWM).
 double peak_memory_mb() {

@@ -9,8 +9,8 @@
 namespace cagelab::app {
 
 /// Starts the peak memory (VmHWM) again from the current resident set (a forked child inherits its
-/// parent's peak).
-void reset_peak_memory();
+/// parent's peak); false when the system does not allow it.
+bool reset_peak_memory();
 /// Peak resident memory of this process since the last reset_peak_memory, in MB (VmHWM).
 double peak_memory_mb();
 
