@@ -52,7 +52,10 @@ using namespace grid_weights_detail;
 constexpr const char* kBbwName = "bounded biharmonic weights";
 constexpr int kBbwMaxIterations = 400;
 constexpr double kBbwTolerance = 1e-4;
-constexpr double kBbwRho = 0.05;   ///< ADMM penalty: small, as LᵀL is small on smooth fields (its spectrum: 0 … ~150)
+/// ADMM penalty ρ = kBbwRhoScale / n², n the grid's nodes on its longest side: the smooth fields' LᵀL
+/// eigenvalues fall as n⁻⁴ (the largest stay near 150), and ρ near their geometric mean converges in the
+/// fewest iterations (about 0.4 at grid 24, 0.07 at grid 64).
+constexpr double kBbwRhoScale = 300.0;
 constexpr double kBbwAlpha = 1.6;  ///< over-relaxation
 
 /// Euclidean projection of v (n values) onto the probability simplex, in place (Held, Wolfe, Crowder;
@@ -122,7 +125,8 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
   const long nU = sys.unknowns(), nC = sys.nC, nblk = handle_blocks(nC);
   const int max_iter = settings.max_iterations > 0 ? settings.max_iterations : kBbwMaxIterations;
   const double tol = settings.tolerance > 0 ? settings.tolerance : kBbwTolerance;
-  const double rho = kBbwRho, alpha = kBbwAlpha;
+  const double longest = double(std::max({sys.g.n[0], sys.g.n[1], sys.g.n[2]}));
+  const double rho = kBbwRhoScale / (longest * longest), alpha = kBbwAlpha;
   SpMatR E;
   Eigen::SparseMatrix<double> Cb;
   boundary_rows(sys, E, Cb);

@@ -100,8 +100,6 @@ inline LbcDomain lbc_domain(const HarmonicSystem& sys) {
   return dom;
 }
 
-/// Geodesic distance inside the cage from cage vertex j to every domain node (shortest paths on the
-/// 26-neighbourhood of the domain nodes, from the nodes within two cells of the vertex).
 /// The 26-neighbourhood of the domain nodes as a graph (compressed rows: neighbour and edge length),
 /// built once for all the shortest-path searches.
 struct DomainGraph {
@@ -134,6 +132,8 @@ inline DomainGraph domain_graph(const HarmonicSystem& sys, const LbcDomain& dom)
   return graph;
 }
 
+/// Geodesic distance inside the cage from cage vertex j to every domain node (shortest paths on the
+/// 26-neighbourhood of the domain nodes, from the nodes within two cells of the vertex).
 inline void geodesic_distance(const HarmonicSystem& sys, const LbcDomain& dom, const DomainGraph& graph, long j,
                               std::vector<float>& dist) {
   const Grid& g = sys.g;
