@@ -66,8 +66,8 @@ struct MgWork {
   std::vector<Block<K>> x, b, r;
   explicit MgWork(const Multigrid& mg) {
     for (const auto& l : mg.levels) {
-      const Eigen::Index m = l.A.rows();
-      x.emplace_back(m, K), b.emplace_back(m, K), r.emplace_back(m, K);
+      const Eigen::Index m = l.A.rows(), kept = x.empty() ? 0 : m;  // level 0 is the caller's r and z
+      x.emplace_back(kept, K), b.emplace_back(kept, K), r.emplace_back(m, K);
     }
   }
 };
