@@ -40,6 +40,7 @@
 
 #include "app/bench/cage_bench.h"
 #include "app/bench/stream_bench.h"
+#include "app/cli/options.h"
 #include "app/state/coords_compute.h"
 #include "app/state/memory_policy.h"
 #include "cagelab/aligned_storage.h"
@@ -89,30 +90,11 @@ double bump(const Eigen::Vector3d& d) { return std::sin(4.0 * d.x() + 1.0) * std
 
 /// A closed UV sphere with `lat` rings and `lon` segments (2 + (lat−1)·lon vertices), radius 1 ± 10%.
 Mesh uv_cage(int lat, int lon) {
-  std::vector<Eigen::Vector3d> P;
-  std::vector<Eigen::Vector3i> T;
-  P.emplace_back(0, 0, 1);
-  for (int i = 1; i < lat; ++i)
-    for (int j = 0; j < lon; ++j) {
-      const double th = M_PI * i / lat, ph = 2 * M_PI * j / lon;
-      P.emplace_back(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
-    }
-  P.emplace_back(0, 0, -1);
-  const int south = static_cast<int>(P.size()) - 1;
-  auto id = [&](int i, int j) { return 1 + (i - 1) * lon + (j % lon); };
-  for (int j = 0; j < lon; ++j) T.emplace_back(0, id(1, j), id(1, j + 1));
-  for (int i = 1; i < lat - 1; ++i)
-    for (int j = 0; j < lon; ++j) {
-      T.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      T.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
-  for (int j = 0; j < lon; ++j) T.emplace_back(south, id(lat - 1, j + 1), id(lat - 1, j));
-  Mesh m;
-  m.V.resize(static_cast<Eigen::Index>(P.size()), 3);
-  for (size_t i = 0; i < P.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = (P[i] * (1.0 + 0.1 * bump(P[i]))).transpose();
-  m.F.resize(static_cast<Eigen::Index>(T.size()), 3);
-  for (size_t i = 0; i < T.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = T[i].transpose();
-  m.polygon_count = m.F.rows();
+  Mesh m = uv_sphere(lat, lon);
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+    const Eigen::Vector3d p = m.V.row(i).transpose();
+    m.V.row(i) = (p * (1.0 + 0.1 * bump(p))).transpose();
+  }
   return m;
 }
 
@@ -550,9 +532,7 @@ int main(int argc, char** argv) {
   app.add_option("--mesh", mesh, "Character mesh (.obj .off .ply) for a single-pair run");
   app.add_option("--cage", cage, "Closed triangle cage for a single-pair run");
   app.add_option("--coords", coords, coord_tokens() + " (single-pair run)");
-  for (const CoordParam& p : coord_params())
-    app.add_option(std::string("--") + p.key, g_params.value[static_cast<size_t>(p.id)], p.help)
-        ->check(CLI::Range(p.min, p.max));
+  app::add_coord_param_options(&app, g_params);
   app.add_option("--threads", threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
   app.add_option("--repeat", repeat, "Binds per measurement (default 5, 3 with --quick)")->check(CLI::Range(1, 1000));
   app.add_flag("--csv", csv, "Print one CSV row per bind (single-pair run)");

@@ -94,9 +94,14 @@ void add_bind_options(CLI::App* cmd, BindInput& in, const BindOptionsSpec& spec)
   if (spec.coords_required) coords->required();
   if (spec.weights)
     cmd->add_option("--weights", in.weights, "Weights file saved by `cagelab weights` (instead of computing)");
+  add_coord_param_options(cmd, in.params);
+  if (spec.threads) add_threads_option(cmd, in.threads);
+}
+
+void add_coord_param_options(CLI::App* cmd, CoordParams& params) {
   for (const CoordParam& p : coord_params()) {
     const size_t i = static_cast<size_t>(p.id);
-    CLI::Option* o = cmd->add_option(std::string("--") + p.key, in.params.value[i], param_help(p));
+    CLI::Option* o = cmd->add_option(std::string("--") + p.key, params.value[i], param_help(p));
     if (p.choices) {  // a name or its number
       std::map<std::string, int> names;
       for (int k = 0; !coord_param_choice(p, k).empty(); ++k) names[coord_param_choice(p, k)] = k;
@@ -105,7 +110,6 @@ void add_bind_options(CLI::App* cmd, BindInput& in, const BindOptionsSpec& spec)
       o->check(CLI::Range(p.min, p.max));
     }
   }
-  if (spec.threads) add_threads_option(cmd, in.threads);
 }
 
 void add_threads_option(CLI::App* cmd, int& threads, const char* help) {

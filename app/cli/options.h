@@ -64,6 +64,9 @@ struct BindOptionsSpec {
 /// and --threads (unless spec.threads is false).
 void add_bind_options(CLI::App* cmd, BindInput& in, const BindOptionsSpec& spec = {});
 
+/// Adds --nu, --gamma, --prior, ...: every parameter of the table of coordinate types, into `params`.
+void add_coord_param_options(CLI::App* cmd, CoordParams& params);
+
 /// Adds --threads alone (commands that do not bind).
 void add_threads_option(CLI::App* cmd, int& threads, const char* help = "Worker threads (0 = all cores)");
 

@@ -22,9 +22,10 @@ cagelab_test::PointKernel mec_kernel(MaxEntropyPrior prior) {
 using MecReal = long double;
 using MecVec = Eigen::Matrix<MecReal, 3, 1>;
 
-/// The paper's definition evaluated plainly in long double: the face functions from areas and the
-/// van Oosterom–Strackee terms as written (lengths in units of the cage's diagonal), the priors as
-/// products, and an undamped-then-halved Newton iteration on λ with the moments about x.
+/// The definition evaluated plainly in long double: the paper's face functions ρ from areas and the
+/// van Oosterom–Strackee terms as written (lengths in units of the cage's diagonal), ρ̂ = ρ / (ρ + δ)
+/// with δ the face's area (or its power 3/2), the priors as products of 1 / ρ̂, and an
+/// undamped-then-halved Newton iteration on λ with the moments about x.
 Eigen::VectorXd mec_reference(const Mesh& cage, const Eigen::RowVector3d& x, MaxEntropyPrior prior) {
   const long nc = cage.V.rows();
   const MecReal L = bbox_diagonal(cage.V);
@@ -36,16 +37,19 @@ Eigen::VectorXd mec_reference(const Mesh& cage, const Eigen::RowVector3d& x, Max
     const MecVec& a = d[cage.F(f, 0)];
     const MecVec& b = d[cage.F(f, 1)];
     const MecVec& c = d[cage.F(f, 2)];
-    MecReal rho;
+    const MecReal area = (b - a).cross(c - a).norm() / 2;
+    MecReal rho, delta;
     if (prior == MaxEntropyPrior::Area) {
       rho = (a.cross(b).norm() + b.cross(c).norm() + c.cross(a).norm() - (b - a).cross(c - a).norm()) / 2;
+      delta = area;
     } else {
       const MecReal N = a.dot(b.cross(c));
       const MecReal D =
           a.norm() * b.norm() * c.norm() + a.norm() * b.dot(c) + b.norm() * c.dot(a) + c.norm() * a.dot(b);
       rho = std::sqrt(N * N + D * D) + D;
+      delta = std::pow(area, MecReal(1.5));
     }
-    for (int k = 0; k < 3; ++k) m[cage.F(f, k)] /= rho;
+    for (int k = 0; k < 3; ++k) m[cage.F(f, k)] *= (rho + delta) / rho;
   }
   MecVec lam = MecVec::Zero();
   std::vector<MecReal> w(static_cast<size_t>(nc));
@@ -98,6 +102,27 @@ TEST_CASE("maximum entropy coordinates agree with a plain long double solve of t
         CHECK((W.row(i).transpose() - r).cwiseAbs().maxCoeff() <= 1e-10);
       }
     }
+  }
+}
+
+TEST_CASE("maximum entropy coordinates: the priors do not favour vertices of high valence", "[coords]") {
+  // The poles of this sphere have 24 faces, the other vertices 6. A prior Π 1/ρ_f would give the
+  // poles e^50 times the others' weight inside, and the solves would take hundreds of steps.
+  const Mesh cage = uv_sphere(12, 24);
+  const Eigen::MatrixXd V = cagelab_test::points_inside(cage, 400, 5);
+  Eigen::MatrixXd centre = Eigen::MatrixXd::Zero(1, 3);
+  for (const auto prior : {MaxEntropyPrior::Area, MaxEntropyPrior::SolidAngle}) {
+    INFO(max_entropy_prior_token(prior));
+    PointSolveReport report;
+    const Eigen::MatrixXd W = cagelab_test::solve_ok(mec_kernel(prior), V, cage, &report);
+    CHECK(report.failed.empty());
+    CHECK(report.max_iterations <= 20);
+    CHECK(cagelab_test::max_row_distance(W * cage.V, V) <= 1e-12 * bbox_diagonal(cage.V));
+    // At the centre the two poles together weigh at most twice as much as two of the equator's vertices
+    // (with Π 1/ρ_f they would hold nearly all the weight).
+    const Eigen::MatrixXd Wc = cagelab_test::solve_ok(mec_kernel(prior), centre, cage);
+    const Eigen::Index equator = 1 + 5 * 24;
+    CHECK(Wc(0, 0) + Wc(0, cage.V.rows() - 1) <= 2 * (Wc(0, equator) + Wc(0, equator + 12)));
   }
 }
 

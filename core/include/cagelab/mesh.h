@@ -8,6 +8,7 @@
 /// ones (quad mean value, triquad Green) and the writers see the quads. A quad may be non-planar: it
 /// stands for the bilinear patch (1−u)(1−v)a + u(1−v)b + uv c + (1−u)v d.
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -182,6 +183,35 @@ inline BoundingBox bounding_box(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
 inline double bbox_diagonal(const Eigen::MatrixXd& V) {
   if (V.rows() == 0) return 0.0;
   return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+}
+
+/// A closed UV sphere of radius 1 centred at the origin (generated scenes and tests): `rings` rings of
+/// latitude from pole to pole, `segments` around, outward triangles, 2 + (rings − 1)·segments vertices;
+/// each pole is a vertex of valence `segments`.
+inline Mesh uv_sphere(int rings, int segments) {
+  Mesh M;
+  M.V.resize(2 + static_cast<Eigen::Index>(rings - 1) * segments, 3);
+  M.V.row(0) << 0, 0, 1;
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = M_PI * i / rings, ph = 2 * M_PI * j / segments;
+      M.V.row(1 + (i - 1) * segments + j) << std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th);
+    }
+  const int south = static_cast<int>(M.V.rows()) - 1;
+  M.V.row(south) << 0, 0, -1;
+  const auto id = [&](int i, int j) { return 1 + (i - 1) * segments + j % segments; };
+  std::vector<Eigen::Vector3i> T;
+  for (int j = 0; j < segments; ++j) T.emplace_back(0, id(1, j), id(1, j + 1));
+  for (int i = 1; i < rings - 1; ++i)
+    for (int j = 0; j < segments; ++j) {
+      T.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
+      T.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+    }
+  for (int j = 0; j < segments; ++j) T.emplace_back(south, id(rings - 1, j + 1), id(rings - 1, j));
+  M.F.resize(static_cast<Eigen::Index>(T.size()), 3);
+  for (size_t i = 0; i < T.size(); ++i) M.F.row(static_cast<Eigen::Index>(i)) = T[i].transpose();
+  M.polygon_count = M.F.rows();
+  return M;
 }
 
 }  // namespace cagelab

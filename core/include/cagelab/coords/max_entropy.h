@@ -10,20 +10,24 @@
 /// multiplier λ ∈ R³ minimising the convex F(λ) = log Σ m_i e^{−λ·(c_i − x)}: a damped Newton solve on λ
 /// (3×3 Hessian, backtracking line search), bounded in steps (point_solve.h). Positive inside the cage.
 ///
-/// Priors (the paper's construction for polytopes): m_i ∝ Π_{faces f ∋ i} 1/ρ_f(x), with a face
-/// function ρ_f that vanishes exactly on the closed triangle f and is positive elsewhere, so that the
-/// coordinates reduce to the triangle's barycentric coordinates on it:
+/// Priors (the paper's construction for polytopes, made independent of the vertices' valence):
+/// m_i ∝ Π_{faces f ∋ i} 1/ρ̂_f(x), with a face function ρ̂_f = ρ_f / (ρ_f + δ_f) that vanishes exactly on
+/// the closed triangle f, is positive elsewhere and tends to 1 away from f, so that the coordinates
+/// reduce to the triangle's barycentric coordinates on it. δ_f is ρ_f's size at about the face's own
+/// size (below). With the paper's plain Π 1/ρ_f, a vertex of valence k gets a prior about ρ^{−k}
+/// everywhere: the 25-face pole of a UV-sphere cage outweighs the other vertices by e^80 in the cage's
+/// interior, the weights crowd onto the poles and a third of the points need more than 80 Newton steps.
+/// With ρ̂ the prior is near 1 for every vertex away from the cage and grows as the paper's near it.
 ///  - Area (default): ρ_f = A(x,a,b) + A(x,b,c) + A(x,c,a) − A(a,b,c), the surface area of the tetrahedron
 ///    (x, f) less that of f; the 3D form of the paper's first edge function |v_i − x| + |v_{i+1} − x| −
 ///    |v_i v_{i+1}|. Evaluated as ½ Σ_k |e_k| (√(h² + d_k²) − d_k), h the height over f's plane and d_k
-///    the in-plane distance to edge k, without cancellation near the face.
+///    the in-plane distance to edge k, without cancellation near the face. δ_f = A(a,b,c).
 ///  - SolidAngle: ρ_f = |q| + Re q = |q| (1 + cos(Ω_f / 2)), q = D + iN the complex number whose argument
 ///    is half the solid angle Ω_f of f (van Oosterom–Strackee: N = det[a b c], D = r_a r_b r_c + r_a b·c +
 ///    r_b c·a + r_c a·b, with |q|² = 2 Π_edges (r_a r_b + a·b)); the 3D form of the paper's second edge
-///    function r_i r_{i+1} + (v_i − x)·(v_{i+1} − x) = r_i r_{i+1} (1 + cos α_i).
-/// Scale invariance: both are evaluated in the frame where the cage's bounding box has diagonal 1
-/// (otherwise a vertex of valence k scales its prior by s^{−2k} or s^{−3k} and the weights change with the
-/// scene's scale) and in logarithms (log m_i = −Σ log ρ_f, log-sum-exp), so that nothing overflows.
+///    function r_i r_{i+1} + (v_i − x)·(v_{i+1} − x) = r_i r_{i+1} (1 + cos α_i). δ_f = A(a,b,c)^{3/2}.
+/// Scale invariance: ρ_f and δ_f scale alike, so ρ̂_f does not change with the scene's scale; the priors
+/// are summed in logarithms (log m_i = −Σ log ρ̂_f, log-sum-exp), so that nothing overflows.
 ///
 /// On the cage (within 1e-13 of its diagonal) a point gets the barycentric coordinates of its closest
 /// point's triangle: on a cage vertex that vertex's hat, on an edge the edge's linear interpolation,
@@ -66,17 +70,21 @@ inline bool parse_max_entropy_prior(const std::string& token, MaxEntropyPrior& p
 }
 
 /// Cage data for the maximum entropy kernel, in the unit frame: Green's per-face layout (corners, unit
-/// normals, in-plane edge normals, areas) and the edges' lengths.
+/// normals, in-plane edge normals, areas), the edges' lengths and each face's δ_f for the prior.
 struct MaxEntropyCage {
   GreenCage g;
   std::vector<double> len[3];  ///< length of edge k (opposite corner k); 0 for a face without area
   std::vector<double> flat;    ///< 1 for a face without area (it carries no prior), else 0
+  std::vector<double> delta;   ///< δ_f of the prior `prior`; 0 for a face without area
 
-  MaxEntropyCage(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F) : g(C, F) {
+  MaxEntropyCage(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F, MaxEntropyPrior prior) : g(C, F) {
     for (auto& l : len) l.resize(static_cast<size_t>(g.nf));
     flat.resize(static_cast<size_t>(g.nf));
+    delta.resize(static_cast<size_t>(g.nf));
     for (long f = 0; f < g.nf; ++f) {
       flat[f] = g.two_area[f] > 0 ? 0.0 : 1.0;
+      const double area = 0.5 * g.two_area[f];
+      delta[f] = prior == MaxEntropyPrior::Area ? area : area * std::sqrt(area);
       for (int k = 0; k < 3; ++k)
         len[k][f] = g.two_area[f] > 0 ? (C.row(F(f, (k + 2) % 3)) - C.row(F(f, (k + 1) % 3))).norm() : 0.0;
     }
@@ -85,7 +93,7 @@ struct MaxEntropyCage {
 
 namespace mec_detail {
 
-/// The prior's face function ρ_f of one face seen from one point (corners a, b, c relative to the
+/// The paper's face function ρ_f of one face seen from one point (corners a, b, c relative to the
 /// point), and the face's signed solid angle Ω. Inlined into the vectorised loop over the points.
 template <bool kArea>
 __attribute__((always_inline)) inline void face_prior(const MaxEntropyCage& cage, long f, double ax, double ay,
@@ -167,8 +175,9 @@ void solve_group(const MaxEntropyCage& cage, const point_solve_detail::Frame& fr
                                     p2z - zs[l], p3x - xs[l], p3y - ys[l], p3z - zs[l], rho, om);
       omega_sum[l] += om;
       rho_min[l] = std::min(rho_min[l], rho);
-      // ρ ≥ 0; + 1e-300 keeps log's argument normal (a std::max here stops GCC 12 vectorising the loop).
-      const double lr = simd::log(rho + 1e-300);
+      // log ρ̂ (ρ ≥ 0, ρ̂ = 1 on a face without area); + 1e-300 keeps log's argument normal where ρ = 0 (a
+      // std::max here stops GCC 12 vectorising the loop).
+      const double lr = simd::log(rho / (rho + cage.delta[f]) + 1e-300);
       a1[l] -= lr;
       a2[l] -= lr;
       a3[l] -= lr;
@@ -247,7 +256,7 @@ inline Status maximum_entropy_coordinates_limited(const Eigen::MatrixXd& V, cons
   Status s = point_solve_detail::check_input(name, V, cage);
   if (!s) return s;
   const point_solve_detail::Frame frame(cage);
-  const MaxEntropyCage mc(frame.C, frame.F);
+  const MaxEntropyCage mc(frame.C, frame.F, prior);
   const long size = scratch_size(mc.g.nc);
   auto run = [&](auto area) {
     return point_solve_detail::solve_points(

@@ -178,52 +178,59 @@ inline void mark_failed(long m, const bool* converged, LaneOutcome& outcome) {
 /// Damped Newton on a smooth convex F: R³ → R ∪ {+∞} for kPointLanes independent problems at once.
 /// `eval(lam, F, g, H)` evaluates, for every lane l, F, its gradient g[d][l] and Hessian H[k][l] (xx xy
 /// xz yy yz zz) at lam[d][l]; lanes whose F is +∞ (or NaN) are outside F's domain. Lanes with
-/// `skip[l]` are left alone. Starting from the λ in `lam` (from 0 where F is infinite there), each lane
-/// takes Newton steps (a gradient step where
-/// the Hessian is not positive definite; either capped in length) with a backtracking line search
-/// (Armijo, step halved) until |g| ≤ tolerance. On return lam holds the last iterate, iterations[l] the Newton steps
-/// taken and converged[l] whether the lane converged within the limits.
+/// `skip[l]` are left alone. Starting from the λ in `lam` (or 0, see below), each lane
+/// takes Newton steps (a gradient step where the Hessian is not positive definite; either capped in
+/// length) with a backtracking line search (Armijo, step halved) until |g| ≤ tolerance. The lanes move
+/// independently: every evaluation serves each lane's next need, a new step or a shorter trial of the
+/// last one, so a group costs about as many evaluations as its slowest lane needs, not the sum over its
+/// steps of the most halvings any lane needed. On return lam holds the last iterate, iterations[l] the
+/// Newton steps taken and converged[l] whether the lane converged within the limits.
 template <class Eval>
 void newton_lanes(Eval&& eval, const Limits& limits, const bool* skip, double (*lam)[kPointLanes], int* iterations,
                   bool* converged) {
   constexpr int L = kPointLanes;
   constexpr double sigma = 1e-4;
   alignas(64) double F[L], g[3][L], H[6][L], Ft[L], gt[3][L], Ht[6][L], trial[3][L], dir[3][L], alpha[L], slope[L];
-  bool done[L], searching[L];
+  bool active[L], fresh[L];
+  int halvings[L];
+  auto gnorm = [](const double(*v)[L], int l) {
+    return std::sqrt(v[0][l] * v[0][l] + v[1][l] * v[1][l] + v[2][l] * v[2][l]);
+  };
+  // The start: the given λ, or 0 where F is infinite at it or its gradient is larger there than at 0
+  // (λ comes from another point, which may be far away: from a λ near the edge of F's domain, a barrier,
+  // a point can need many damped steps, where from 0 it would need a few).
   eval(lam, F, g, H);
-  bool restart = false;
-  for (int l = 0; l < L; ++l)
-    if (!skip[l] && !std::isfinite(F[l])) restart = true, lam[0][l] = lam[1][l] = lam[2][l] = 0.0;
-  if (restart) {
-    eval(lam, Ft, gt, Ht);
+  bool warm = false;
+  for (int l = 0; l < L; ++l) warm = warm || (!skip[l] && (lam[0][l] != 0.0 || lam[1][l] != 0.0 || lam[2][l] != 0.0));
+  if (warm) {
+    alignas(64) double zero[3][L] = {};
+    eval(zero, Ft, gt, Ht);
     for (int l = 0; l < L; ++l) {
-      if (skip[l] || lam[0][l] != 0.0 || lam[1][l] != 0.0 || lam[2][l] != 0.0) continue;
+      if (skip[l] || (std::isfinite(F[l]) && gnorm(g, l) <= gnorm(gt, l))) continue;
+      lam[0][l] = lam[1][l] = lam[2][l] = 0.0;
       F[l] = Ft[l];
       for (int d = 0; d < 3; ++d) g[d][l] = gt[d][l];
       for (int k = 0; k < 6; ++k) H[k][l] = Ht[k][l];
     }
   }
-  for (int l = 0; l < L; ++l) done[l] = skip[l], iterations[l] = 0, converged[l] = false;
-  auto gnorm = [](const double(*v)[L], int l) {
-    return std::sqrt(v[0][l] * v[0][l] + v[1][l] * v[1][l] + v[2][l] * v[2][l]);
-  };
-  for (int it = 0;; ++it) {
-    bool all_done = true;
+  // active: still solving; fresh: just arrived at a new iterate (test it, then take a new direction).
+  for (int l = 0; l < L; ++l) active[l] = fresh[l] = !skip[l], iterations[l] = halvings[l] = 0, converged[l] = false;
+  for (;;) {
+    bool any = false;
     for (int l = 0; l < L; ++l) {
-      if (done[l]) continue;
-      const double n = gnorm(g, l);
-      if (n <= limits.tolerance) {
-        done[l] = converged[l] = true, iterations[l] = it;
-      } else if (it >= limits.max_iterations || !(n < std::numeric_limits<double>::infinity()) ||
-                 !std::isfinite(F[l])) {
-        done[l] = true, iterations[l] = it;
+      if (fresh[l]) {
+        const double n = gnorm(g, l);
+        if (n <= limits.tolerance)
+          active[l] = fresh[l] = false, converged[l] = true;
+        else if (iterations[l] >= limits.max_iterations || !(n < std::numeric_limits<double>::infinity()) ||
+                 !std::isfinite(F[l]))
+          active[l] = fresh[l] = false;
       }
-      all_done = all_done && done[l];
+      any = any || active[l];
     }
-    if (all_done) return;
-    for (int l = 0; l < L; ++l) searching[l] = !done[l], alpha[l] = 1.0;
-      // The Newton direction of every lane at once (a Cholesky factorisation of the 3×3 Hessian, branch
-      // free); the gradient direction where the Hessian is not positive definite.
+    if (!any) return;
+    // The Newton direction of every fresh lane (a Cholesky factorisation of the 3×3 Hessian, branch
+    // free); the gradient direction where the Hessian is not positive definite.
 #pragma omp simd
     for (int l = 0; l < L; ++l) {
       const double a = H[0][l], b = H[1][l], c = H[2][l], e = H[3][l], f = H[4][l], h = H[5][l];
@@ -245,35 +252,34 @@ void newton_lanes(Eval&& eval, const Limits& limits, const bool* skip, double (*
           limits.max_step * (1.0 + std::sqrt(lam[0][l] * lam[0][l] + lam[1][l] * lam[1][l] + lam[2][l] * lam[2][l]));
       const double shrink = len > cap ? cap / len : 1.0;
       d0 *= shrink, d1 *= shrink, d2 *= shrink;
-      dir[0][l] = d0, dir[1][l] = d1, dir[2][l] = d2;
-      slope[l] = g[0][l] * d0 + g[1][l] * d1 + g[2][l] * d2;
+      const bool take = fresh[l];
+      dir[0][l] = take ? d0 : dir[0][l], dir[1][l] = take ? d1 : dir[1][l], dir[2][l] = take ? d2 : dir[2][l];
+      slope[l] = take ? g[0][l] * d0 + g[1][l] * d1 + g[2][l] * d2 : slope[l];
+      alpha[l] = take ? 1.0 : alpha[l];
     }
-    for (int halving = 0; halving <= limits.max_halvings; ++halving) {
-      bool any = false;
-      for (int l = 0; l < L; ++l)
-        for (int d = 0; d < 3; ++d) trial[d][l] = searching[l] ? lam[d][l] + alpha[l] * dir[d][l] : lam[d][l];
-      eval(trial, Ft, gt, Ht);
-      for (int l = 0; l < L; ++l) {
-        if (!searching[l]) continue;
-        // Armijo's decrease, with room for the rounding of F; in the quadratic region near the solution
-        // (Newton decrement below 1e-12) F's change is rounding, and a full step that reduces |g| is taken.
-        const bool finite = std::isfinite(Ft[l]);
-        const bool armijo = Ft[l] <= F[l] + sigma * alpha[l] * slope[l] + 4e-16 * std::abs(F[l]);
-        const bool quadratic = alpha[l] == 1.0 && -slope[l] <= 1e-12 && gnorm(gt, l) < gnorm(g, l);
-        if (finite && (armijo || quadratic)) {
-          for (int d = 0; d < 3; ++d) lam[d][l] = trial[d][l], g[d][l] = gt[d][l];
-          for (int k = 0; k < 6; ++k) H[k][l] = Ht[k][l];
-          F[l] = Ft[l];
-          searching[l] = false;
-        } else {
-          alpha[l] *= 0.5;
-          any = true;
-        }
+    for (int l = 0; l < L; ++l) {
+      if (fresh[l]) halvings[l] = 0, fresh[l] = false;
+      for (int d = 0; d < 3; ++d) trial[d][l] = active[l] ? lam[d][l] + alpha[l] * dir[d][l] : lam[d][l];
+    }
+    eval(trial, Ft, gt, Ht);
+    for (int l = 0; l < L; ++l) {
+      if (!active[l]) continue;
+      // Armijo's decrease, with room for the rounding of F; in the quadratic region near the solution
+      // (Newton decrement below 1e-12) F's change is rounding, and a full step that reduces |g| is taken.
+      const bool finite = std::isfinite(Ft[l]);
+      const bool armijo = Ft[l] <= F[l] + sigma * alpha[l] * slope[l] + 4e-16 * std::abs(F[l]);
+      const bool quadratic = alpha[l] == 1.0 && -slope[l] <= 1e-12 && gnorm(gt, l) < gnorm(g, l);
+      if (finite && (armijo || quadratic)) {
+        for (int d = 0; d < 3; ++d) lam[d][l] = trial[d][l], g[d][l] = gt[d][l];
+        for (int k = 0; k < 6; ++k) H[k][l] = Ht[k][l];
+        F[l] = Ft[l];
+        fresh[l] = true, ++iterations[l];
+      } else if (++halvings[l] > limits.max_halvings) {
+        active[l] = false, ++iterations[l];  // no acceptable step: stalled
+      } else {
+        alpha[l] *= 0.5;
       }
-      if (!any) break;
     }
-    for (int l = 0; l < L; ++l)
-      if (searching[l]) done[l] = true, iterations[l] = it + 1;  // no acceptable step: stalled
   }
 }
 
