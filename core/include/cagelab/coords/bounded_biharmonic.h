@@ -161,12 +161,7 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
   // Residual sums per chunk of nodes (not per thread): the results do not depend on the thread count.
   constexpr long chunk = 512;
   std::vector<double> primal_part(static_cast<size_t>((nU + chunk - 1) / chunk)), dual_part(primal_part.size());
-  double primal = 0, dual = 0;
-  const double count = double(nU) * double(nC);
-  AdmmProgress bar;
-  for (int it = 0; it < max_iter; ++it) {
-    if (!report(progress, 0.3 + 0.7 * bar.fraction(it, max_iter, std::max(primal, dual), tol)))
-      return Status::error("cancelled");
+  const auto iterate = [&] {
     // x-update, block by block of handles.
     for_handle_blocks(nC, solvers, [&](long blk, int worker) {
       XWork& w = xw[static_cast<size_t>(worker)];
@@ -205,14 +200,11 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
       primal_part[static_cast<size_t>(u0 / chunk)] = p;
       dual_part[static_cast<size_t>(u0 / chunk)] = d;
     });
-    primal = std::sqrt(std::accumulate(primal_part.begin(), primal_part.end(), 0.0) / count);
-    dual = rho * std::sqrt(std::accumulate(dual_part.begin(), dual_part.end(), 0.0) / count);
-    if (primal < tol && dual < tol) {
-      X = std::move(Z);
-      return Status::success();
-    }
-  }
-  result.warnings.push_back(unconverged_warning(kBbwName, max_iter, primal, dual, tol));
+    return std::make_pair(std::accumulate(primal_part.begin(), primal_part.end(), 0.0),
+                          std::accumulate(dual_part.begin(), dual_part.end(), 0.0));
+  };
+  if (!admm_iterations(kBbwName, max_iter, tol, rho, double(nU) * double(nC), 0.3, progress, result, iterate))
+    return Status::error("cancelled");
   X = std::move(Z);
   return Status::success();
 }

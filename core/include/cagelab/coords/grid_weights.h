@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "harmonic.h"
@@ -135,6 +136,27 @@ struct AdmmProgress {
     return done;
   }
 };
+
+/// The outer loop of a grid type's ADMM: up to `max_iter` calls of iterate(), each one iteration that
+/// returns the sums of the squared primal and dual changes over the count fields' values, until both
+/// residuals (RMS; the dual one times ρ) are below `tol`. Progress runs from `base` to 1 by the
+/// residuals' fall; running out of iterations adds a warning naming `what` to `result`. False when
+/// cancelled.
+template <class Iterate>
+inline bool admm_iterations(const char* what, int max_iter, double tol, double rho, double count, double base,
+                            const Progress& progress, Status& result, Iterate&& iterate) {
+  double primal = 0, dual = 0;
+  AdmmProgress bar;
+  for (int it = 0; it < max_iter; ++it) {
+    if (!report(progress, base + (1 - base) * bar.fraction(it, max_iter, std::max(primal, dual), tol))) return false;
+    const std::pair<double, double> sums = iterate();
+    primal = std::sqrt(sums.first / count);
+    dual = rho * std::sqrt(sums.second / count);
+    if (primal < tol && dual < tol) return true;
+  }
+  result.warnings.push_back(unconverged_warning(what, max_iter, primal, dual, tol));
+  return true;
+}
 
 /// The frame of a grid type's solve: checks, the grid and its harmonic start (progress up to
 /// `start_end`), then optimise(sys, A, X, result) on the fields (skipped without unknowns), into `out`.

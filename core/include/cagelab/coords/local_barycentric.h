@@ -310,12 +310,7 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
   });
   std::vector<Block<K>> values(static_cast<size_t>(threads));  // w at the unknowns, per thread
   std::vector<double> primal_part(static_cast<size_t>(nblk)), dual_part(static_cast<size_t>(nblk));
-  double primal = 0, dual = 0;
-  const double count = double(nU) * double(nC);
-  AdmmProgress bar;
-  for (int it = 0; it < max_iter; ++it) {
-    if (!report(progress, 0.4 + 0.6 * bar.fraction(it, max_iter, std::max(primal, dual), tol)))
-      return Status::error("cancelled");
+  const auto iterate = [&] {
     // Shrinkage of the gradients, clamp of the values, and the right-hand sides, block by block.
     for_handle_blocks(nC, threads, [&](long blk, int worker) {
       const size_t b = static_cast<size_t>(blk);
@@ -373,11 +368,11 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
                                      [&](const Block<K>& R, Block<K>& Zp) { vcycle<K>(mg, R, Zp, work[t]); }, RHS[b],
                                      S[b], AS[b], steps[t]);
     });
-    primal = std::sqrt(std::accumulate(primal_part.begin(), primal_part.end(), 0.0) / count);
-    dual = rho * std::sqrt(std::accumulate(dual_part.begin(), dual_part.end(), 0.0) / count);
-    if (primal < tol && dual < tol) break;
-    if (it + 1 == max_iter) result.warnings.push_back(unconverged_warning(kLbcName, max_iter, primal, dual, tol));
-  }
+    return std::make_pair(std::accumulate(primal_part.begin(), primal_part.end(), 0.0),
+                          std::accumulate(dual_part.begin(), dual_part.end(), 0.0));
+  };
+  if (!admm_iterations(kLbcName, max_iter, tol, rho, double(nU) * double(nC), 0.4, progress, result, iterate))
+    return Status::error("cancelled");
   // w = Π(S) + H, clamped to [0, 1].
   project_rows(S, false);
   for_handle_blocks(nC, threads, [&](long blk, int) {

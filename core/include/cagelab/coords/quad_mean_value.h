@@ -19,7 +19,7 @@
 ///    w_T satisfy it exactly: w = w_T + λ ν, with ν the null vector of the 3×4 matrix [p_i − x]
 ///    (ν_i = ± det of the other three p_j − x);
 ///  - λ = (ν·I − ν·w_T) / |ν|², I the four integrals by tensor Gauss–Legendre rules on the (u, v)
-///    square: 5×5, 6×6, 8×8 or 12×12 points on the whole quad when the point is 8, 4.5, 2.5 or 1.6 of its
+///    square: 6×6, 8×8 or 12×12 points on the whole quad when the point is 4.5, 2.5 or 1.6 of its
 ///    bounding radii away (each to ~1e-10 of the quad's weights), else on the cells of a quadtree split
 ///    until each cell is far enough for one of them. The closed-form part and the whole-quad rules run
 ///    for eight points at once, one per vector lane; the closer pairs one at a time.
@@ -60,11 +60,12 @@ namespace qmvc_detail {
 
 /// The tensor Gauss–Legendre rules, by points per direction, and the smallest distance of a cell's
 /// centre from the point, in bounding radii of the cell, at which each integrates the cell to ~1e-10 of
-/// its largest integral (the worst over directions: 5×5 points from 8 radii, 6×6 from 4.5, 8×8 from
-/// 2.5, 12×12 from 1.6).
-inline constexpr int kRules = 4;
-inline constexpr int kOrders[kRules] = {5, 6, 8, 12};
-inline constexpr double kRatios[kRules] = {8.0, 4.5, 2.5, 1.6};
+/// its largest integral (the worst over directions: 6×6 points from 4.5 radii, 8×8 from 2.5, 12×12
+/// from 1.6). There is no cheaper rule for farther points: the lanes of a group each take their own
+/// rule, and a group of points in no spatial order would then run one rule more for most quads.
+inline constexpr int kRules = 3;
+inline constexpr int kOrders[kRules] = {6, 8, 12};
+inline constexpr double kRatios[kRules] = {4.5, 2.5, 1.6};
 inline constexpr int kMaxOrder = 12;
 /// Quadtree depth at which a cell is integrated whatever its distance (its size is then at rounding
 /// of the quad's: only a point within 1e-12 of the diagonal of the patch gets there, and it is on it).
@@ -245,7 +246,6 @@ inline void integrate_cell_by(const QuadMeanValueCage& cage, int r, const double
   if (r == 0) integrate_cell<kOrders[0]>(cage.rule[0], a, u0, v0, h, I);
   if (r == 1) integrate_cell<kOrders[1]>(cage.rule[1], a, u0, v0, h, I);
   if (r == 2) integrate_cell<kOrders[2]>(cage.rule[2], a, u0, v0, h, I);
-  if (r == 3) integrate_cell<kOrders[3]>(cage.rule[3], a, u0, v0, h, I);
 }
 
 /// The four half mean value integrals of the quad with corner offsets a[k] = p_k − x, by a quadtree of
@@ -271,7 +271,7 @@ inline bool adaptive_quad_integral(const QuadMeanValueCage& cage, const double a
     double r2 = 0;
     for (int k = 0; k < 4; ++k) r2 = std::max(r2, sq(c.e[k][0] - mid[0]) + sq(c.e[k][1] - mid[1]) + sq(c.e[k][2] - mid[2]));
     const double d2 = sq(mid[0]) + sq(mid[1]) + sq(mid[2]);
-    int r = 1;  // the cells of a near quad: from the 6×6 rule
+    int r = 0;
     while (r < kRules && d2 < sq(kRatios[r]) * r2) ++r;
     if (r < kRules || c.depth >= kMaxDepth) {
       integrate_cell_by(cage, std::min(r, kRules - 1), a, c.u0, c.v0, c.h, I);
@@ -587,8 +587,7 @@ inline void quad_mean_value_points(const QuadMeanValueCage& cage, const double* 
       // The first rule whose distance the lane meets (counted without a loop, which would stop the
       // vectoriser), else one pair at a time.
       const double d2 = sq(cx - x) + sq(cy - y) + sq(cz - z);
-      const double tr = kRules - (d2 >= lim[3] ? 1.0 : 0.0) - (d2 >= lim[2] ? 1.0 : 0.0) - (d2 >= lim[1] ? 1.0 : 0.0) -
-                        (d2 >= lim[0] ? 1.0 : 0.0);
+      const double tr = kRules - (d2 >= lim[2] ? 1.0 : 0.0) - (d2 >= lim[1] ? 1.0 : 0.0) - (d2 >= lim[0] ? 1.0 : 0.0);
       tier[l] = mvc_detail::near_edge_line(std::min(am0, am1)) ? double(kPairRedo) : tr;
       qdmin[l] = std::min(qdmin[l], std::min(dm0, dm1));
       qsmax[l] = std::max(qsmax[l], std::max(sp0, sp1));
@@ -609,7 +608,6 @@ inline void quad_mean_value_points(const QuadMeanValueCage& cage, const double* 
       if (r == 0) lane_quad_integral<kOrders[0]>(rows, cage.rule[0], xs, ys, zs, It);
       if (r == 1) lane_quad_integral<kOrders[1]>(rows, cage.rule[1], xs, ys, zs, It);
       if (r == 2) lane_quad_integral<kOrders[2]>(rows, cage.rule[2], xs, ys, zs, It);
-      if (r == 3) lane_quad_integral<kOrders[3]>(rows, cage.rule[3], xs, ys, zs, It);
       for (int l = 0; l < L; ++l)
         if ((mask[r] >> l) & 1u)
           for (int k = 0; k < 4; ++k) I[k * L + l] = It[k * L + l];
