@@ -74,9 +74,10 @@ inline void count_obj_chunk(ObjChunk& c) {
   c.lines = cur.line();
 }
 
-/// Parses the `v` and `f` lines of a chunk: vertices into rows first_vertex… of V, faces into
-/// c.polygons (relative indices resolved against the vertices before them in the whole file). Stops
-/// at the chunk's first error, in c.status.
+/// Parses the `v` and `f` lines of a chunk: vertices into rows first_vertex… of V (sized for the whole
+/// file), faces into c.polygons (relative indices resolved against the vertices before them in the
+/// whole file, positive ones checked against all of its vertices). Stops at the chunk's first error,
+/// in c.status.
 inline void parse_obj_chunk(ObjChunk& c, const std::string& name, Eigen::MatrixXd& V) {
   LineCursor cur(c.text, 0, c.first_line);
   std::string_view line;
@@ -122,7 +123,11 @@ inline void parse_obj_chunk(ObjChunk& c, const std::string& name, Eigen::MatrixX
                         " vertices so far)");
           idx = nv + idx;
         } else {
-          idx = idx - 1;  // checked against the final vertex count by the caller
+          // Forward references are tolerated: the index is checked against the whole file's count.
+          if (idx > V.rows())
+            return fail("face index " + std::to_string(idx) + " out of range (" + std::to_string(V.rows()) +
+                        " vertices)");
+          idx = idx - 1;
         }
         corners.push_back(idx);
       }
@@ -177,27 +182,7 @@ inline Status parse_obj_text(std::string_view text, const std::string& name, Mes
     if (!c.status) return c.status;
   PolygonFaces faces = chunks.empty() ? PolygonFaces() : std::move(chunks.front().polygons);
   for (size_t k = 1; k < chunks.size(); ++k) faces.append(chunks[k].polygons);
-  // A positive index is checked against the final vertex count (forward references are tolerated);
-  // the offending line is found by a second, light scan.
-  const auto locate_bad_index = [&]() {
-    LineCursor cur(text);
-    std::string_view l;
-    while (cur.next(l)) {
-      Tokens tk(l);
-      std::string_view key, tok;
-      if (!tk.next(key) || key != "f") continue;
-      while (tk.next(tok)) {
-        long long idx = 0;
-        parse_obj_corner(tok, idx);
-        if (idx > nv)
-          return Status::error_at(name, cur.line(),
-                                  "face index " + std::to_string(idx) + " out of range (" + std::to_string(nv) +
-                                      " vertices)");
-      }
-    }
-    return Status::error(name + ": face index out of range");
-  };
-  return finish_mesh(name, std::move(V), faces, out, locate_bad_index);
+  return finish_mesh(name, std::move(V), faces, out);
 }
 
 }  // namespace io_detail
