@@ -85,6 +85,14 @@ TEST_CASE("coordinate table: parameters are range-checked with their name", "[co
 
 namespace {
 
+/// The grids of the grid types here: under AddressSanitizer (several times slower) coarser ones, on
+/// the same code paths; the tolerances follow the cell.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kGrid = 24, kOptimisedGrid = 16;
+#else
+constexpr int kGrid = 48, kOptimisedGrid = 24;
+#endif
+
 /// Bound of a property the table claims: tight for Exactly, the grid's accuracy for Approximately.
 double tolerance(Holds h, double cell) { return h == Holds::Exactly ? 1e-9 : 0.75 * cell; }
 
@@ -104,7 +112,7 @@ TEST_CASE("bind: every type of the table, with the guarantees its entry states",
       BindOptions o;
       // The types optimised on the grid run tens of iterations per solve: a coarser grid keeps them quick.
       const bool optimised = t.kind == CoordKind::BoundedBiharmonic || t.kind == CoordKind::LocalBarycentric;
-      const int grid = optimised ? 24 : 48;
+      const int grid = optimised ? kOptimisedGrid : kGrid;
       o.params[cagelab::CoordParamId::Grid] = grid;
       const double cell = (cage.V.colwise().maxCoeff() - cage.V.colwise().minCoeff()).maxCoeff() / grid;
       Binding bnd;
