@@ -106,8 +106,8 @@ TEST_CASE("maximum entropy coordinates agree with a plain long double solve of t
 }
 
 TEST_CASE("maximum entropy coordinates: the priors do not favour vertices of high valence", "[coords]") {
-  // The poles of this sphere have 24 faces, the other vertices 6. A prior Π 1/ρ_f would give the
-  // poles e^50 times the others' weight inside, and the solves would take hundreds of steps.
+  // The poles of this sphere have 24 faces, the other vertices 6. With the plain prior Π 1/ρ_f the
+  // poles held all the weight at the centre (two equator vertices 6e-31) and solves took up to 24 steps.
   const Mesh cage = uv_sphere(12, 24);
   const Eigen::MatrixXd V = cagelab_test::points_inside(cage, 400, 5);
   Eigen::MatrixXd centre = Eigen::MatrixXd::Zero(1, 3);

@@ -196,6 +196,12 @@ void newton_lanes(Eval&& eval, const Limits& limits, const bool* skip, double (*
   auto gnorm = [](const double(*v)[L], int l) {
     return std::sqrt(v[0][l] * v[0][l] + v[1][l] * v[1][l] + v[2][l] * v[2][l]);
   };
+  // Lane l's iterate becomes the evaluated point (at, Fe, ge, He).
+  auto adopt = [&](int l, const double(*at)[L], const double* Fe, const double(*ge)[L], const double(*He)[L]) {
+    for (int d = 0; d < 3; ++d) lam[d][l] = at[d][l], g[d][l] = ge[d][l];
+    for (int k = 0; k < 6; ++k) H[k][l] = He[k][l];
+    F[l] = Fe[l];
+  };
   // The start: the given λ, or 0 where F is infinite at it or its gradient is larger there than at 0
   // (λ comes from another point, which may be far away: from a λ near the edge of F's domain, a barrier,
   // a point can need many damped steps, where from 0 it would need a few).
@@ -206,11 +212,7 @@ void newton_lanes(Eval&& eval, const Limits& limits, const bool* skip, double (*
     alignas(64) double zero[3][L] = {};
     eval(zero, Ft, gt, Ht);
     for (int l = 0; l < L; ++l) {
-      if (skip[l] || (std::isfinite(F[l]) && gnorm(g, l) <= gnorm(gt, l))) continue;
-      lam[0][l] = lam[1][l] = lam[2][l] = 0.0;
-      F[l] = Ft[l];
-      for (int d = 0; d < 3; ++d) g[d][l] = gt[d][l];
-      for (int k = 0; k < 6; ++k) H[k][l] = Ht[k][l];
+      if (!skip[l] && !(std::isfinite(F[l]) && gnorm(g, l) <= gnorm(gt, l))) adopt(l, zero, Ft, gt, Ht);
     }
   }
   // active: still solving; fresh: just arrived at a new iterate (test it, then take a new direction).
@@ -270,9 +272,7 @@ void newton_lanes(Eval&& eval, const Limits& limits, const bool* skip, double (*
       const bool armijo = Ft[l] <= F[l] + sigma * alpha[l] * slope[l] + 4e-16 * std::abs(F[l]);
       const bool quadratic = alpha[l] == 1.0 && -slope[l] <= 1e-12 && gnorm(gt, l) < gnorm(g, l);
       if (finite && (armijo || quadratic)) {
-        for (int d = 0; d < 3; ++d) lam[d][l] = trial[d][l], g[d][l] = gt[d][l];
-        for (int k = 0; k < 6; ++k) H[k][l] = Ht[k][l];
-        F[l] = Ft[l];
+        adopt(l, trial, Ft, gt, Ht);
         fresh[l] = true, ++iterations[l];
       } else if (++halvings[l] > limits.max_halvings) {
         active[l] = false, ++iterations[l];  // no acceptable step: stalled

@@ -4,7 +4,6 @@
 /// them and the vertices into the Mesh (checks, then `out`, untouched on failure).
 #include <Eigen/Core>
 #include <cmath>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,11 +52,9 @@ struct PolygonFaces {
 
 /// The readers' common tail: the mesh of V (#V×3) and `faces`, moved into `out`. Fails, naming the
 /// file and leaving `out` unchanged, when there are no vertices or no faces, when a coordinate is not
-/// finite or beyond ±kMaxCoordinate (vertices numbered from 1), or when an index is out of range;
-/// `locate_bad_index`, when given, makes the last message instead (a reader that accepts forward
-/// references finds the line of the offending index there).
-inline Status finish_mesh(const std::string& name, Eigen::MatrixXd V, const PolygonFaces& faces, Mesh& out,
-                          const std::function<Status()>& locate_bad_index = {}) {
+/// finite or beyond ±kMaxCoordinate (vertices numbered from 1), or when an index is out of range (the
+/// readers report that one on its line already; this is the last guard).
+inline Status finish_mesh(const std::string& name, Eigen::MatrixXd V, const PolygonFaces& faces, Mesh& out) {
   const long nv = static_cast<long>(V.rows());
   if (nv == 0) return Status::error(name + ": no vertices");
   if (faces.triangles.empty()) return Status::error(name + ": no faces");
@@ -69,7 +66,7 @@ inline Status finish_mesh(const std::string& name, Eigen::MatrixXd V, const Poly
                                                       V(big, column), kMaxCoordinate));
   for (int i : faces.triangles)
     if (i < 0 || i >= nv)
-      return locate_bad_index ? locate_bad_index() : Status::error(name + ": face index out of range");
+      return Status::error(name + ": face index out of range");
   Mesh m;
   m.V = std::move(V);
   const long nf = static_cast<long>(faces.triangles.size() / 3);
