@@ -125,6 +125,7 @@ int run_compare(const CompareArgs& a) {
     if (!s) return fail(s);
     s = check_cage_pose(a.pose, pose, cage);
     if (!s) return fail(s);
+    print_warnings(s);
   }
 
   // The pair's warnings once, not once per type.

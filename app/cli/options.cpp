@@ -51,15 +51,6 @@ Status read_scene_input(const SceneInput& in, Mesh& character, Mesh& cage) {
   return s;
 }
 
-Status check_cage_pose(const std::string& path, const Mesh& pose, const Mesh& cage) {
-  if (pose.vertex_count() != cage.vertex_count())
-    return Status::error(path + ": the pose has " + std::to_string(pose.vertex_count()) + " vertices but the cage has " +
-                         std::to_string(cage.vertex_count()));
-  if (pose.F.rows() != cage.F.rows() || pose.F != cage.F)
-    return Status::error(path + ": the pose's faces differ from the cage's faces");
-  return Status::success();
-}
-
 namespace {
 
 /// "a, b or c": the names of a parameter's choices.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cagelab/binding.h"
+#include "cagelab/cage_pose.h"  // check_cage_pose, for every command that takes --pose
 #include "cagelab/coord_types.h"
 #include "cagelab/mesh.h"
 #include "cagelab/status.h"
@@ -39,9 +40,6 @@ void add_scene_options(CLI::App* cmd, SceneInput& in);
 /// with a message naming the file (and line) when either cannot be read, when neither --mesh/--cage
 /// nor --fbx was given, or when both were.
 Status read_scene_input(const SceneInput& in, Mesh& character, Mesh& cage);
-
-/// Fails unless `pose` (read from `path`) is a pose of `cage`: the same vertex count and faces.
-Status check_cage_pose(const std::string& path, const Mesh& pose, const Mesh& cage);
 
 /// How a command binds.
 struct BindInput {

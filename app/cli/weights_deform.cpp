@@ -62,6 +62,7 @@ int run_deform(const DeformArgs& a) {
   print_warnings(s);
   s = check_cage_pose(a.pose, pose, cage);
   if (!s) return fail(s);
+  print_warnings(s);
   Mesh out;
   if (!a.bind.weights.empty()) {
     Binding b;

@@ -9,6 +9,7 @@
 #include "app/state/fbx_importer_state.h"
 #include "app/state/session.h"
 #include "cagelab/binding.h"
+#include "cagelab/cage_pose.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
 #include "cagelab/read_binding.h"
@@ -276,15 +277,16 @@ bool load_pose(AppState& s, const std::string& path) {
     report_error(s, st.message);
     return false;
   }
-  if (m.vertex_count() != s.cage_vertex_count()) {
-    report_error(s, path + ": " + std::to_string(m.vertex_count()) + " vertices, the cage has " +
-                        std::to_string(s.cage_vertex_count()));
+  const Status fit = check_cage_pose(path, m, *s.document.cage);
+  if (!fit) {
+    report_error(s, fit.message);
     return false;
   }
   if (s.ui.cage_locked) {
     report_error(s, "the cage is locked");
     return false;
   }
+  for (const std::string& w : fit.warnings) report(s, MessageLevel::Warning, w);
   return apply(s, SetCagePose{m.V});
 }
 

@@ -10,18 +10,7 @@ cage="$2/cube_quads.obj"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-fails=0
-check() {  # check DESCRIPTION COMMAND...
-  local what="$1"
-  shift
-  if "$@" > "$tmp/last.out" 2> "$tmp/last.err"; then
-    echo "ok: $what"
-  else
-    echo "FAILED: $what"
-    cat "$tmp/last.out" "$tmp/last.err"
-    fails=$((fails + 1))
-  fi
-}
+source "$(dirname "$0")/check_lib.sh"
 
 # A small octahedron inside the unit cube, and the cube with its top twisted (non-planar side quads).
 cat > "$tmp/character.obj" << 'OBJ'
@@ -66,6 +55,30 @@ if [ -f "$tmp/qmvc.obj" ] && [ -f "$tmp/qgc.obj" ]; then
   check "qgc honours the quads (differs from green on the split cage)" bash -c "! cmp -s '$tmp/qgc.obj' '$tmp/green.obj'"
 fi
 
+# A pose is its vertex positions: the same quads listed in another order, each starting at another
+# corner, deform exactly as the cage's own order does, without a warning; other polygons (one quad turned
+# over) deform on the cage's polygons with a warning; another vertex count is refused.
+awk '/^f /{ f[++n] = $3 " " $4 " " $5 " " $2; next } { print } END { for (i = n; i >= 1; --i) print "f", f[i] }' \
+  "$tmp/pose.obj" > "$tmp/pose_reordered.obj"
+check "a reordered pose deforms" "$exe" deform "${scene[@]}" --coords mvc --pose "$tmp/pose_reordered.obj" -o "$tmp/reordered.obj"
+cp "$tmp/last.err" "$tmp/reordered.err"
+check "a reordered pose: no warning" test ! -s "$tmp/reordered.err"
+check "a reordered pose: the same deformation" cmp -s "$tmp/reordered.obj" "$tmp/mvc.obj"
+awk '/^f /{ if (!done) { print "f", $5, $4, $3, $2; done = 1; next } } { print }' "$tmp/pose.obj" > "$tmp/pose_flipped.obj"
+check "a pose with other polygons deforms" "$exe" deform "${scene[@]}" --coords mvc --pose "$tmp/pose_flipped.obj" -o "$tmp/flipped.obj"
+cp "$tmp/last.err" "$tmp/flipped.err"
+check "a pose with other polygons: a warning naming the file" grep -q "pose_flipped.obj: the pose's polygons differ" "$tmp/flipped.err"
+check "a pose with other polygons: the positions are used" cmp -s "$tmp/flipped.obj" "$tmp/mvc.obj"
+head -n -1 "$tmp/pose.obj" | grep -v '^f' > "$tmp/pose_short.obj"
+echo "f 1 2 3" >> "$tmp/pose_short.obj"
+sed -i '0,/^v /{/^v /d}' "$tmp/pose_short.obj"
+if "$exe" deform "${scene[@]}" --coords mvc --pose "$tmp/pose_short.obj" -o "$tmp/short.obj" 2> "$tmp/short.err"; then
+  echo "FAILED: a pose with 7 vertices deformed an 8-vertex cage"; fails=$((fails + 1))
+else
+  check "a pose of another vertex count is refused, naming the counts" grep -q "pose_short.obj: the pose has 7 vertices but the cage has 8" "$tmp/short.err"
+  check "no output was written" test ! -e "$tmp/short.obj"
+fi
+
 # Two pentagons (tests/data/bad/cage_pentagon.obj): split into fans when read; the quad types refuse the
 # cage, naming the reason; the others bind its triangles.
 if "$exe" weights --mesh "$tmp/character.obj" --cage "$2/bad/cage_pentagon.obj" --coords qmvc -o "$tmp/p.txt" 2> "$tmp/p.err"; then
@@ -77,5 +90,4 @@ fi
 check "mvc binds the same cage (its triangles)" "$exe" weights --mesh "$tmp/character.obj" --cage "$2/bad/cage_pentagon.obj" \
   --coords mvc -o "$tmp/p.txt"
 
-[ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
-echo "all quad cage checks passed"
+finish "all quad cage checks passed"
