@@ -14,7 +14,7 @@
 namespace cagelab::app {
 namespace {
 
-std::string describe(const std::string& path, const Mesh& m) {
+std::string describe(const std::string& path, const Mesh& m, int threads) {
   std::ostringstream o;
   o.precision(6);
   const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
@@ -26,7 +26,7 @@ std::string describe(const std::string& path, const Mesh& m) {
   }
   o << "\n  bbox [" << lo(0) << ", " << lo(1) << ", " << lo(2) << "] - [" << hi(0) << ", " << hi(1) << ", " << hi(2)
     << "], diagonal " << bbox_diagonal(m.V) << "\n";
-  o << "  " << cage_report_summary(check_cage(m)) << "\n";
+  o << "  " << cage_report_summary(check_cage(m, threads)) << "\n";
   return o.str();
 }
 
@@ -55,7 +55,7 @@ int run_info(const InfoArgs& a) {
     Status s = read_mesh(f, m);
     if (!s) return fail(s);
     print_warnings(s);
-    std::cout << describe(f, m);
+    std::cout << describe(f, m, a.threads);
     if (!a.cage.empty()) {
       const long out = count_outside(m.V, cage, nullptr, a.threads);
       std::cout << "  " << out << " of " << m.vertex_count() << " vertices outside " << a.cage << "\n";

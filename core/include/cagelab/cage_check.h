@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "closest_point.h"
+#include "coords/parallel_blocks.h"
 #include "mesh.h"
 
 namespace cagelab {
@@ -69,8 +70,106 @@ inline void bounds(const Eigen::MatrixXd& V, Eigen::RowVector3d& lo, Eigen::RowV
 
 }  // namespace cage_detail
 
-/// Checks the topology and orientation of a triangle cage (C = cage.V #C×3, CF = cage.F #CF×3).
-inline CageReport check_cage(const Mesh& cage) {
+namespace cage_detail {
+
+/// Edge and vertex counts of the triangles F (#F×3, indices in [0, nv)), the topology part of a
+/// CageReport (edges, boundary, non-manifold and inconsistent edges, non-manifold and unreferenced
+/// vertices), counted on `threads` threads (0 = all).
+///
+/// Each vertex v is handled alone, from the faces around it (a vertex-to-corner table built by one
+/// counting sort): its half-edges grouped by their other end x give the edges (v, x), counted at
+/// v < x; an edge of exactly two faces joins the two corners at v, and a vertex whose corners form
+/// more than one group is non-manifold. A half-edge of a repeated corner (u == w) is no edge, and a
+/// corner that no edge joins is a fan of its own.
+inline void count_topology(const Eigen::MatrixXi& F, long nv, int threads, CageReport& r) {
+  const long nf = F.rows();
+  // Corners (3f + k) of each vertex, in increasing order: offsets into `corners`.
+  std::vector<long> first(static_cast<size_t>(nv + 1), 0);
+  for (long f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) ++first[static_cast<size_t>(F(f, k)) + 1];
+  for (long v = 0; v < nv; ++v) first[static_cast<size_t>(v + 1)] += first[static_cast<size_t>(v)];
+  std::vector<int> corners(static_cast<size_t>(3 * nf));
+  {
+    std::vector<long> fill(first.begin(), first.end() - 1);
+    for (long f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) corners[static_cast<size_t>(fill[static_cast<size_t>(F(f, k))]++)] = static_cast<int>(3 * f + k);
+  }
+
+  struct Counts {
+    long edges = 0, boundary = 0, non_manifold = 0, inconsistent = 0, bow_ties = 0, unused = 0;
+  };
+  struct Side {
+    int x;       // the edge's other end
+    int corner;  // local index (in v's corner list) of v's first corner in the face
+    bool out;    // the face traverses v -> x
+  };
+  const int nt = std::max(1, resolve_thread_count(threads));
+  std::vector<Counts> counts(static_cast<size_t>(nt));
+  parallel_blocks(nv, 4096, nt, {}, [&](long v0, long v1, int worker) {
+    Counts& c = counts[static_cast<size_t>(worker)];
+    std::vector<Side> sides;
+    std::vector<int> parent;
+    for (long v = v0; v < v1; ++v) {
+      const long b = first[static_cast<size_t>(v)], m = first[static_cast<size_t>(v + 1)] - b;
+      if (m == 0) {
+        ++c.unused;
+        continue;
+      }
+      sides.clear();
+      parent.resize(static_cast<size_t>(m));
+      for (long i = 0; i < m; ++i) parent[static_cast<size_t>(i)] = static_cast<int>(i);
+      for (long i = 0; i < m; ++i) {
+        const int corner = corners[static_cast<size_t>(b + i)];
+        const long f = corner / 3;
+        if (i > 0 && corners[static_cast<size_t>(b + i - 1)] / 3 == f) continue;  // the face again (repeated corner)
+        for (int k = 0; k < 3; ++k) {  // the face's half-edges at v
+          const int u = F(f, k), w = F(f, (k + 1) % 3);
+          if (u == w || (u != v && w != v)) continue;
+          sides.push_back({u == v ? w : u, static_cast<int>(i), u == v});
+        }
+      }
+      std::sort(sides.begin(), sides.end(), [](const Side& p, const Side& q) { return p.x < q.x; });
+      const auto find = [&](int x) {
+        while (parent[static_cast<size_t>(x)] != x) x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+        return x;
+      };
+      for (size_t i = 0; i < sides.size();) {
+        size_t j = i;
+        while (j < sides.size() && sides[j].x == sides[i].x) ++j;
+        const size_t n = j - i;
+        if (sides[i].x > v) {
+          ++c.edges;
+          if (n == 1) ++c.boundary;
+          else if (n > 2) ++c.non_manifold;
+          else if (sides[i].out == sides[i + 1].out) ++c.inconsistent;
+        }
+        if (n == 2) {
+          const int p = find(sides[i].corner), q = find(sides[i + 1].corner);
+          if (p != q) parent[static_cast<size_t>(std::max(p, q))] = std::min(p, q);
+        }
+        i = j;
+      }
+      int fans = 0;
+      for (long i = 0; i < m; ++i) fans += find(static_cast<int>(i)) == i;
+      c.bow_ties += fans > 1;
+    }
+  });
+  for (const Counts& c : counts) {
+    r.edges += c.edges;
+    r.boundary_edges += c.boundary;
+    r.non_manifold_edges += c.non_manifold;
+    r.inconsistent_edges += c.inconsistent;
+    r.non_manifold_vertices += c.bow_ties;
+    r.unreferenced_vertices += c.unused;
+  }
+}
+
+}  // namespace cage_detail
+
+/// Checks the topology and orientation of a cage (cage.V #C×3, cage.F #CF×3, its quads as mesh.h
+/// keeps them) on `threads` threads (0 = all): the report that `cagelab info`, the viewer, the
+/// Python module and every binding read.
+inline CageReport check_cage(const Mesh& cage, int threads = 0) {
   CageReport r;
   const Eigen::MatrixXd& V = cage.V;
   const Eigen::MatrixXi& F = cage.F;
@@ -79,81 +178,8 @@ inline CageReport check_cage(const Mesh& cage) {
   if (V.rows() == 0 || F.rows() == 0 || V.cols() != 3 || F.cols() != 3) return r;
   const long nf = F.rows();
   const long nv = V.rows();
-  for (long f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) < 0 || F(f, k) >= nv) return r;  // invalid mesh: nothing else is meaningful
-
-  // Half-edges sorted by their undirected edge.
-  struct HalfEdge {
-    long a, b;  // a < b
-    long face;
-    int corner;    // corner index of the edge's start in the face
-    bool forward;  // the face traverses a -> b
-  };
-  std::vector<HalfEdge> he;
-  he.reserve(static_cast<size_t>(3 * nf));
-  for (long f = 0; f < nf; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const long u = F(f, k), w = F(f, (k + 1) % 3);
-      if (u == w) continue;  // degenerate face; counted below
-      he.push_back({std::min(u, w), std::max(u, w), f, k, u < w});
-    }
-  }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
-  });
-
-  // Corners (face, vertex) joined across shared edges; a vertex whose corners form more than one
-  // group is a non-manifold ("bow tie") vertex.
-  std::vector<long> parent(static_cast<size_t>(3 * nf));
-  std::iota(parent.begin(), parent.end(), 0L);
-  auto find = [&](long x) {
-    while (parent[static_cast<size_t>(x)] != x) {
-      parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
-      x = parent[static_cast<size_t>(x)];
-    }
-    return x;
-  };
-  auto unite = [&](long x, long y) {
-    x = find(x);
-    y = find(y);
-    if (x != y) parent[static_cast<size_t>(std::max(x, y))] = std::min(x, y);
-  };
-  auto corner_of = [&](long face, long vertex) {
-    for (int k = 0; k < 3; ++k)
-      if (F(face, k) == vertex) return 3 * face + k;
-    return 3 * face;
-  };
-
-  for (size_t i = 0; i < he.size();) {
-    size_t j = i;
-    while (j < he.size() && he[j].a == he[i].a && he[j].b == he[i].b) ++j;
-    const size_t n = j - i;
-    ++r.edges;
-    if (n == 1) ++r.boundary_edges;
-    else if (n > 2) ++r.non_manifold_edges;
-    else if (he[i].forward == he[i + 1].forward) ++r.inconsistent_edges;
-    if (n == 2) {
-      unite(corner_of(he[i].face, he[i].a), corner_of(he[i + 1].face, he[i].a));
-      unite(corner_of(he[i].face, he[i].b), corner_of(he[i + 1].face, he[i].b));
-    }
-    i = j;
-  }
-  // Count fans per vertex.
-  {
-    std::vector<std::pair<long, long>> vr;  // (vertex, root)
-    vr.reserve(static_cast<size_t>(3 * nf));
-    for (long f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) vr.emplace_back(F(f, k), find(3 * f + k));
-    std::sort(vr.begin(), vr.end());
-    vr.erase(std::unique(vr.begin(), vr.end()), vr.end());
-    std::vector<int> fans(static_cast<size_t>(nv), 0);
-    for (const auto& p : vr) ++fans[static_cast<size_t>(p.first)];
-    for (long v = 0; v < nv; ++v) {
-      if (fans[static_cast<size_t>(v)] == 0) ++r.unreferenced_vertices;
-      if (fans[static_cast<size_t>(v)] > 1) ++r.non_manifold_vertices;
-    }
-  }
+  if ((F.array() < 0).any() || (F.array() >= nv).any()) return r;  // invalid mesh: nothing else is meaningful
+  cage_detail::count_topology(F, nv, threads, r);
 
   // Degenerate faces and signed volume (about the centroid, for accuracy far from the origin).
   Eigen::RowVector3d lo, hi, o;
