@@ -2,6 +2,7 @@
 # the built executables.
 add_library(cagelab_catch_main OBJECT catch_main.cpp)
 target_link_libraries(cagelab_catch_main PUBLIC Catch2::Catch2)
+target_compile_options(cagelab_catch_main PRIVATE -O0)  # Catch2's runner: no loop worth optimising, slow to optimise
 
 set(CAGELAB_TEST_DEFS CAGELAB_SHARED_DATA="${CAGELAB_SHARED_DATA}"
                       CAGELAB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -18,12 +19,24 @@ set(CAGELAB_TEST_FILTER_EXTRA "")
 if(CAGELAB_SANITIZE)
   set(CAGELAB_TEST_FILTER_EXTRA "~[heavy]")
 endif()
-macro(cagelab_test_executable name sources prefix)
+# cagelab_test_executable(NAME PREFIX GROUP FILES... [GROUP FILES...]...): one unity group per GROUP
+# (with CAGELAB_UNITY_BUILD), so that files which compile the same heavy kernels share one compilation.
+function(cagelab_test_executable name prefix)
+  set(sources "")
+  set(group "")
+  foreach(arg ${ARGN})
+    if(arg MATCHES "^GROUP=(.*)$")
+      set(group ${CMAKE_MATCH_1})
+      continue()
+    endif()
+    list(APPEND sources ${arg})
+    set_source_files_properties(${arg} PROPERTIES UNITY_GROUP ${name}_${group})
+  endforeach()
   add_executable(${name} ${sources})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ${CAGELAB_TEST_DEFS})
   target_precompile_headers(${name} PRIVATE ${CAGELAB_TEST_PCH})
-  set_target_properties(${name} PROPERTIES UNITY_BUILD ${CAGELAB_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 5)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${CAGELAB_UNITY_BUILD} UNITY_BUILD_MODE GROUP)
   foreach(src ${sources})
     get_filename_component(test ${src} NAME_WE)
     add_test(NAME ${prefix}_${test} COMMAND ${name} "[#${test}]${CAGELAB_TEST_FILTER_EXTRA}" --filenames-as-tags --warn NoAssertions)
@@ -32,20 +45,60 @@ macro(cagelab_test_executable name sources prefix)
     set_tests_properties(${prefix}_${test} PROPERTIES FAIL_REGULAR_EXPRESSION "No test cases matched"
                                                       SKIP_RETURN_CODE 77)
   endforeach()
-endmacro()
+endfunction()
 
+# The core tests in three groups: the files that bind every type of the table (bind.h, stream_bind.h:
+# every kernel, compiled once for all of them), the kernels' own tests, and the rest (files, meshes,
+# tracks). Every file of tests/core must be in one of them.
+set(CAGELAB_CORE_BIND_TESTS test_binding test_cage_gen test_coord_types test_coords_real_data test_frame_export test_stream_bind
+                            test_value_limits)
+set(CAGELAB_CORE_KERNEL_TESTS test_bounded_biharmonic test_green test_harmonic test_local_barycentric
+                              test_max_entropy test_max_likelihood test_mean_value test_metrics
+                              test_quad_mean_value test_simd_math test_somigliana test_triquad_green)
+# Under the sanitizers (unless CAGELAB_SANITIZE_ALL): not the whole-table and real-data tests, whose code
+# paths are each kernel's own tests' (and slow there); the other files all are.
+option(CAGELAB_SANITIZE_ALL "With CAGELAB_SANITIZE: build every core test, not only the lean set" OFF)
+set(CAGELAB_CORE_UNSANITIZED test_coord_types test_coords_real_data)
 file(GLOB CAGELAB_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
-cagelab_test_executable(cagelab_core_tests "${CAGELAB_CORE_TESTS}" core)
+set(bind_files "")
+set(kernel_files "")
+set(other_files "")
+foreach(src ${CAGELAB_CORE_TESTS})
+  get_filename_component(test ${src} NAME_WE)
+  if(CAGELAB_SANITIZE AND NOT CAGELAB_SANITIZE_ALL AND test IN_LIST CAGELAB_CORE_UNSANITIZED)
+    continue()
+  endif()
+  if(test IN_LIST CAGELAB_CORE_BIND_TESTS)
+    list(APPEND bind_files ${src})
+  elseif(test IN_LIST CAGELAB_CORE_KERNEL_TESTS)
+    list(APPEND kernel_files ${src})
+  else()
+    list(APPEND other_files ${src})
+  endif()
+endforeach()
+# Under the sanitizers (-O1) one group holds every kernel: they are compiled once.
+if(CAGELAB_SANITIZE)
+  cagelab_test_executable(cagelab_core_tests core GROUP=kernels ${bind_files} ${kernel_files} GROUP=files ${other_files})
+else()
+  cagelab_test_executable(cagelab_core_tests core GROUP=bind ${bind_files} GROUP=kernels ${kernel_files}
+                          GROUP=files ${other_files})
+endif()
 target_link_libraries(cagelab_core_tests PRIVATE cagelab::core cagelab_catch_main)
 
 if(CAGELAB_BUILD_APP)
   file(GLOB CAGELAB_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-  cagelab_test_executable(cagelab_app_tests "${CAGELAB_APP_TESTS}" app)
+  # Two groups of the app tests, one per core: the first half of the files and the second.
+  list(LENGTH CAGELAB_APP_TESTS n)
+  math(EXPR half "${n} / 2")
+  list(SUBLIST CAGELAB_APP_TESTS 0 ${half} app_first)
+  list(SUBLIST CAGELAB_APP_TESTS ${half} -1 app_second)
+  cagelab_test_executable(cagelab_app_tests app GROUP=a ${app_first} GROUP=b ${app_second})
   target_link_libraries(cagelab_app_tests PRIVATE cagelab_app cagelab_catch_main)
   target_compile_definitions(cagelab_app_tests PRIVATE CAGELAB_EXE="$<TARGET_FILE:cagelab>")
   add_dependencies(cagelab_app_tests cagelab)
   # Command-line tests: shell scripts that run the built executable. Exit 77 = skipped.
   file(GLOB CAGELAB_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+  list(FILTER CAGELAB_CLI_TESTS EXCLUDE REGEX ".*/check_lib\\.sh$")  # sourced by the tests
   foreach(script ${CAGELAB_CLI_TESTS})
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:cagelab> ${CMAKE_CURRENT_SOURCE_DIR}/data

@@ -14,7 +14,7 @@ endif()
 # NO_EXTRAS: no link-time optimisation or stripping, so the kernels are compiled as for the command line.
 pybind11_add_module(cagelab_python MODULE NO_EXTRAS module.cpp py_mesh.cpp py_binding.cpp py_animation.cpp
                     py_compare.cpp py_cage_gen.cpp)
-target_link_libraries(cagelab_python PRIVATE cagelab::core)
+target_link_libraries(cagelab_python PRIVATE cagelab_kernels)  # the kernels, compiled once (app/CMakeLists.txt)
 target_include_directories(cagelab_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set_target_properties(cagelab_python PROPERTIES OUTPUT_NAME cagelab LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_compile_definitions(cagelab_python PRIVATE CAGELAB_VERSION="${PROJECT_VERSION}")

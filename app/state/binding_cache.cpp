@@ -8,7 +8,6 @@
 #include "app/state/commands.h"
 #include "app/state/memory_policy.h"
 #include "cagelab/binding.h"
-#include "cagelab/coords/harmonic.h"
 
 namespace cagelab::app {
 

@@ -20,4 +20,9 @@ Status compute_weights_file(const std::string& path, const Mesh& character, cons
   return write_weights_streaming(path, character, cage, kind, progress, options);
 }
 
+Status compute_cage(const Mesh& character, const CageGenOptions& options, Mesh& cage, CageGenStats* stats,
+                    const Progress& progress) {
+  return generate_cage(character, options, cage, stats, progress);
+}
+
 }  // namespace cagelab::app

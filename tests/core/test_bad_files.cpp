@@ -13,6 +13,7 @@
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/weights_io.h"
 #include "test_util.h"
+#include "core/sentinels.h"
 
 using cagelab::Mesh;
 using cagelab::Status;
@@ -108,30 +109,9 @@ const std::map<std::string, std::string> kExpect = {
     {"weights_sparse_garbage.txt", "weights_sparse_garbage.txt:2: malformed mesh vertex index 'x'"},
 };
 
-Mesh sentinel() {
-  Mesh m;
-  m.V = Eigen::MatrixXd::Constant(3, 3, -7.5);
-  m.F = Eigen::MatrixXi::Constant(2, 3, 1);
-  m.triangulated = true;
-  m.polygon_count = 12345;
-  return m;
-}
 
-bool is_sentinel(const Mesh& m) {
-  const Mesh s = sentinel();
-  return m.V == s.V && m.F == s.F && m.triangulated == s.triangulated && m.polygon_count == s.polygon_count;
-}
 
-cagelab::WeightsFile weights_sentinel() {
-  cagelab::WeightsFile w;
-  w.kind = cagelab::CoordKind::Harmonic;
-  w.W = Eigen::MatrixXd::Constant(1, 2, 3.25);
-  return w;
-}
 
-bool is_weights_sentinel(const cagelab::WeightsFile& w) {
-  return w.kind == cagelab::CoordKind::Harmonic && w.W == Eigen::MatrixXd::Constant(1, 2, 3.25) && w.Psi.size() == 0;
-}
 
 bool starts_with(const std::string& s, const std::string& p) { return s.compare(0, p.size(), p) == 0; }
 
@@ -151,15 +131,15 @@ TEST_CASE("bad files: every mesh and weight file of tests/data/bad fails cleanly
     if (starts_with(name, "cage_")) continue;  // loadable cages with defects: next test
     Status s;
     if (cagelab::is_mesh_file(name)) {
-      Mesh m = sentinel();
+      Mesh m = cagelab_test::sentinel_mesh();
       s = cagelab::read_mesh(path, m);
-      CHECK(is_sentinel(m));
+      CHECK(cagelab_test::is_sentinel(m));
       ++meshes;
     } else if (starts_with(name, "weights_")) {
       // For a 4-vertex character in a tetrahedron cage (4 vertices, 4 faces).
-      cagelab::WeightsFile w = weights_sentinel();
+      cagelab::WeightsFile w = cagelab_test::sentinel_weights();
       s = cagelab::read_weights(path, 4, 4, 4, w);
-      CHECK(is_weights_sentinel(w));
+      CHECK(cagelab_test::is_sentinel(w));
       ++weights;
     } else {
       continue;  // other readers' files (animations, sessions, ...) are tested by their own suites
@@ -213,25 +193,25 @@ TEST_CASE("bad files: directories, missing files, unknown extensions", "[io]") {
   for (const std::string ext : {".obj", ".off", ".ply"}) {
     const fs::path dd = tmp.path / ("folder" + ext);
     fs::create_directories(dd);
-    Mesh m = sentinel();
+    Mesh m = cagelab_test::sentinel_mesh();
     Status s = cagelab::read_mesh(dd.string(), m);
     CHECK_FALSE(s.ok);
     CHECK_THAT(s.message, Catch::Contains("folder" + ext + ": is a directory"));
-    CHECK(is_sentinel(m));
+    CHECK(cagelab_test::is_sentinel(m));
     s = cagelab::read_mesh((tmp.path / ("missing" + ext)).string(), m);
     CHECK_THAT(s.message, Catch::Contains("missing" + ext + ": no such file"));
-    CHECK(is_sentinel(m));
+    CHECK(cagelab_test::is_sentinel(m));
   }
-  cagelab::WeightsFile w = weights_sentinel();
+  cagelab::WeightsFile w = cagelab_test::sentinel_weights();
   Status s = cagelab::read_weights(d.string(), 4, 4, 4, w);
   CHECK_THAT(s.message, Catch::Contains("folder.obj: is a directory"));
-  CHECK(is_weights_sentinel(w));
+  CHECK(cagelab_test::is_sentinel(w));
   const fs::path stl = tmp.path / "mesh.stl";
   std::ofstream(stl) << "solid x\n";
-  Mesh m = sentinel();
+  Mesh m = cagelab_test::sentinel_mesh();
   s = cagelab::read_mesh(stl.string(), m);
   CHECK_THAT(s.message, Catch::Contains("mesh.stl: unknown mesh format '.stl'"));
-  CHECK(is_sentinel(m));
+  CHECK(cagelab_test::is_sentinel(m));
   // Unreadable file (permissions do not stop root, so only checked for other users).
   const fs::path locked = tmp.path / "locked.obj";
   std::ofstream(locked) << "v 0 0 0\n";
@@ -239,7 +219,7 @@ TEST_CASE("bad files: directories, missing files, unknown extensions", "[io]") {
   if (::access(locked.c_str(), R_OK) != 0) {
     s = cagelab::read_mesh(locked.string(), m);
     CHECK_THAT(s.message, Catch::Contains("locked.obj: cannot open"));
-    CHECK(is_sentinel(m));
+    CHECK(cagelab_test::is_sentinel(m));
   }
 }
 
@@ -263,13 +243,13 @@ TEST_CASE("bad files: 10 MB lines in every reader", "[io]") {
     std::ofstream(p, std::ios::binary) << c.text;
     Status s;
     if (starts_with(c.name, "weights_")) {
-      cagelab::WeightsFile w = weights_sentinel();
+      cagelab::WeightsFile w = cagelab_test::sentinel_weights();
       s = cagelab::read_weights(p.string(), 1, 3, 1, w);
-      CHECK(is_weights_sentinel(w));
+      CHECK(cagelab_test::is_sentinel(w));
     } else {
-      Mesh m = sentinel();
+      Mesh m = cagelab_test::sentinel_mesh();
       s = cagelab::read_mesh(p.string(), m);
-      CHECK(is_sentinel(m));
+      CHECK(cagelab_test::is_sentinel(m));
     }
     CHECK_FALSE(s.ok);
     CHECK_THAT(s.message, Catch::Contains(c.expect));

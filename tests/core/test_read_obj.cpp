@@ -9,6 +9,7 @@
 #include "cagelab/io/read_obj.h"
 #include "cagelab/value_limits.h"
 #include "test_util.h"
+#include "core/sentinels.h"
 
 using cagelab::Mesh;
 using cagelab::Status;
@@ -26,14 +27,6 @@ const char* kTetra =
     "v 0 1 0\n"
     "v 0 0 1\n";
 
-Mesh sentinel() {
-  Mesh m;
-  m.V = Eigen::MatrixXd::Constant(2, 3, 42.0);
-  m.F = Eigen::MatrixXi::Constant(1, 3, 7);
-  m.triangulated = true;
-  m.polygon_count = 99;
-  return m;
-}
 
 bool same(const Mesh& a, const Mesh& b) {
   return a.V.rows() == b.V.rows() && a.F.rows() == b.F.rows() && a.V == b.V && a.F == b.F &&
@@ -197,7 +190,7 @@ TEST_CASE("OBJ: errors name the line; the output is unchanged", "[io]") {
   };
   for (const Case& c : cases) {
     INFO(c.text);
-    Mesh m = sentinel();
+    Mesh m = cagelab_test::sentinel_mesh();
     const Mesh before = m;
     Status s = obj_from(c.text, m);
     CHECK_FALSE(s.ok);
@@ -241,11 +234,11 @@ TEST_CASE("OBJ: a text parsed in pieces gives what one pass gives", "[io]") {
       "",
   };
   for (const std::string& text : texts) {
-    Mesh one = sentinel();
+    Mesh one = cagelab_test::sentinel_mesh();
     const Status s1 = cagelab::io_detail::parse_obj_text(text, "mem.obj", one, 1);
     for (size_t pieces = 2; pieces <= 9; ++pieces) {
       INFO(text.substr(0, 60) << " in " << pieces << " pieces");
-      Mesh m = sentinel();
+      Mesh m = cagelab_test::sentinel_mesh();
       const Status s = cagelab::io_detail::parse_obj_text(text, "mem.obj", m, pieces);
       CHECK(s.ok == s1.ok);
       CHECK(s.message == s1.message);
@@ -269,7 +262,7 @@ TEST_CASE("OBJ: a 10 MB line neither crashes nor floods the message", "[io]") {
     CHECK(s.ok);  // a long comment is fine
   }
   {
-    Mesh m = sentinel();
+    Mesh m = cagelab_test::sentinel_mesh();
     Status s = obj_from(std::string(kTetra) + "v 1 2 " + big + "x\nf 1 2 3\n", m);
     REQUIRE_FALSE(s.ok);
     CHECK_THAT(s.message, Catch::StartsWith("mem.obj:5: malformed vertex coordinate"));

@@ -11,6 +11,7 @@
 #include "cagelab/value_limits.h"
 #include "cagelab/weights_io.h"
 #include "test_util.h"
+#include "core/sentinels.h"
 
 using cagelab::CoordKind;
 using cagelab::Status;
@@ -42,18 +43,7 @@ Eigen::MatrixXd random_weights(unsigned seed, long rows, long cols) {
   return W;
 }
 
-WeightsFile weights_sentinel() {
-  WeightsFile w;
-  w.kind = CoordKind::Harmonic;
-  w.W = Eigen::MatrixXd::Constant(2, 2, 9.0);
-  w.Psi = Eigen::MatrixXd::Constant(2, 1, 8.0);
-  return w;
-}
 
-bool is_sentinel(const WeightsFile& w) {
-  const WeightsFile s = weights_sentinel();
-  return w.kind == s.kind && w.W == s.W && w.Psi == s.Psi;
-}
 
 }  // namespace
 
@@ -152,19 +142,19 @@ TEST_CASE("weights: wrong shapes and values fail with file:line and change nothi
   };
   for (const Case& c : cases) {
     INFO(c.text);
-    WeightsFile w = weights_sentinel();
+    WeightsFile w = cagelab_test::sentinel_weights();
     std::istringstream in(c.text);
     Status s = cagelab::read_weights(in, "w.txt", 4, 4, 5, w);
     CHECK_FALSE(s.ok);
     CHECK_THAT(s.message, Catch::Contains(c.expect));
-    CHECK(is_sentinel(w));
+    CHECK(cagelab_test::is_sentinel(w));
   }
-  WeightsFile w = weights_sentinel();
+  WeightsFile w = cagelab_test::sentinel_weights();
   Status s = cagelab::read_weights("/nonexistent/w.txt", 4, 4, 5, w);
   CHECK_THAT(s.message, Catch::Contains("/nonexistent/w.txt: no such file"));
   s = cagelab::read_weights(cagelab_test::test_data(""), 4, 4, 5, w);
   CHECK_THAT(s.message, Catch::Contains("is a directory"));
-  CHECK(is_sentinel(w));
+  CHECK(cagelab_test::is_sentinel(w));
 }
 
 TEST_CASE("weights: sparse triples, in memory and the arm dataset", "[io]") {
