@@ -116,8 +116,13 @@ std::vector<double> gltf_sample_times(const KeyframeTrack& track, const GltfExpo
   return t;
 }
 
-Status export_animation_gltf(const Mesh& character, const Binding& binding, const KeyframeTrack& track,
-                             const GltfExportOptions& options, const std::string& path, const Progress& progress) {
+namespace {
+
+/// Fails (naming `path`) unless the export can run: a .glb or .gltf name, keyframes, a valid fps,
+/// the character, binding and track of one size, and the morph targets within options.max_bytes.
+/// `times` gets the sample times.
+Status check_gltf_export(const Mesh& character, const Binding& binding, const KeyframeTrack& track,
+                         const GltfExportOptions& options, const std::string& path, std::vector<double>& times) {
   const std::string ext = io_detail::lower_extension(path);
   if (ext != ".glb" && ext != ".gltf") return Status::error(path + ": glTF export needs a .glb or .gltf file name");
   if (track.empty()) return Status::error(path + ": the animation has no keyframes");
@@ -129,7 +134,7 @@ Status export_animation_gltf(const Mesh& character, const Binding& binding, cons
   if (track.cage_vertex_count() != binding.cage_vertex_count())
     return Status::error(path + ": the animation is for a cage of " + std::to_string(track.cage_vertex_count()) +
                          " vertices, the binding's cage has " + std::to_string(binding.cage_vertex_count()));
-  const std::vector<double> times = gltf_sample_times(track, options);
+  times = gltf_sample_times(track, options);
   if (times.empty()) return Status::error(path + ": nothing to sample");
   const size_t K = times.size();
   const double per_target = 12.0 * double(character.vertex_count()) * (options.normals ? 2.0 : 1.0) +
@@ -139,6 +144,62 @@ Status export_animation_gltf(const Mesh& character, const Binding& binding, cons
     return Status::error(path + ": " + std::to_string(K) + " samples of " + std::to_string(character.vertex_count()) +
                          " vertices would take " + std::to_string(long(bytes / 1e6)) +
                          " MB; export at the keyframes or at a lower fps");
+
+  return Status::success();
+}
+
+/// Adds a mesh of one morphed primitive and the node that shows it (mesh and node number `index`)
+/// to the scene; the K target weights start at 0.
+void add_morph_node(tinygltf::Model& model, tinygltf::Scene& scene, const std::string& name,
+                    tinygltf::Primitive primitive, size_t K, const tinygltf::Value::Object& extras, int index) {
+  tinygltf::Mesh mesh;
+  mesh.name = name;
+  mesh.primitives.push_back(std::move(primitive));
+  mesh.weights.assign(K, 0.0);
+  mesh.extras = tinygltf::Value(extras);
+  model.meshes.push_back(std::move(mesh));
+  tinygltf::Node node;
+  node.name = name;
+  node.mesh = index;
+  model.nodes.push_back(node);
+  scene.nodes.push_back(index);
+}
+
+/// The animation: one-hot morph weights, sample k at times[k], on nodes 0 .. nodes - 1.
+void add_weights_animation(tinygltf::Model& model, BufferBuilder& buf, const std::vector<double>& times, int nodes,
+                           GltfInterpolation interpolation) {
+  const size_t K = times.size();
+  std::vector<float> input(times.begin(), times.end());
+  std::vector<float> output(K * K, 0.0f);
+  for (size_t k = 0; k < K; ++k) output[k * K + k] = 1.0f;
+  const int in_acc = buf.scalars(input, true);
+  const int out_acc = buf.scalars(output, false);
+  tinygltf::Animation anim;
+  anim.name = "CageLab animation";
+  for (int node = 0; node < nodes; ++node) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = in_acc;
+    sampler.output = out_acc;
+    sampler.interpolation = interpolation == GltfInterpolation::Step ? "STEP" : "LINEAR";
+    anim.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = node;
+    channel.target_node = node;
+    channel.target_path = "weights";
+    anim.channels.push_back(channel);
+  }
+  model.animations.push_back(std::move(anim));
+}
+
+}  // namespace
+
+Status export_animation_gltf(const Mesh& character, const Binding& binding, const KeyframeTrack& track,
+                             const GltfExportOptions& options, const std::string& path, const Progress& progress) {
+  std::vector<double> times;
+  Status ok = check_gltf_export(character, binding, track, options, path, times);
+  if (!ok) return ok;
+  const std::string ext = io_detail::lower_extension(path);
+  const size_t K = times.size();
 
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -192,57 +253,14 @@ Status export_animation_gltf(const Mesh& character, const Binding& binding, cons
 
   tinygltf::Value::Object extras;
   extras["targetNames"] = tinygltf::Value(names);
-  tinygltf::Mesh body_mesh;
-  body_mesh.name = "Character";
-  body_mesh.primitives.push_back(std::move(body));
-  body_mesh.weights.assign(K, 0.0);
-  body_mesh.extras = tinygltf::Value(extras);
-  model.meshes.push_back(std::move(body_mesh));
-
-  tinygltf::Node body_node;
-  body_node.name = "Character";
-  body_node.mesh = 0;
-  model.nodes.push_back(body_node);
   tinygltf::Scene scene;
   scene.name = "CageLab";
-  scene.nodes.push_back(0);
-  if (options.with_cage) {
-    tinygltf::Mesh cage_mesh;
-    cage_mesh.name = "Cage";
-    cage_mesh.primitives.push_back(std::move(cage));
-    cage_mesh.weights.assign(K, 0.0);
-    cage_mesh.extras = tinygltf::Value(extras);
-    model.meshes.push_back(std::move(cage_mesh));
-    tinygltf::Node cage_node;
-    cage_node.name = "Cage";
-    cage_node.mesh = 1;
-    model.nodes.push_back(cage_node);
-    scene.nodes.push_back(1);
-  }
+  add_morph_node(model, scene, "Character", std::move(body), K, extras, 0);
+  if (options.with_cage) add_morph_node(model, scene, "Cage", std::move(cage), K, extras, 1);
   model.scenes.push_back(scene);
   model.defaultScene = 0;
 
-  // Animation: one-hot weights, sample k at times[k].
-  std::vector<float> input(times.begin(), times.end());
-  std::vector<float> output(K * K, 0.0f);
-  for (size_t k = 0; k < K; ++k) output[k * K + k] = 1.0f;
-  const int in_acc = buf.scalars(input, true);
-  const int out_acc = buf.scalars(output, false);
-  tinygltf::Animation anim;
-  anim.name = "CageLab animation";
-  for (int node = 0; node < (options.with_cage ? 2 : 1); ++node) {
-    tinygltf::AnimationSampler sampler;
-    sampler.input = in_acc;
-    sampler.output = out_acc;
-    sampler.interpolation = options.interpolation == GltfInterpolation::Step ? "STEP" : "LINEAR";
-    anim.samplers.push_back(sampler);
-    tinygltf::AnimationChannel channel;
-    channel.sampler = node;
-    channel.target_node = node;
-    channel.target_path = "weights";
-    anim.channels.push_back(channel);
-  }
-  model.animations.push_back(std::move(anim));
+  add_weights_animation(model, buf, times, options.with_cage ? 2 : 1, options.interpolation);
   model.buffers[0].name = "CageLab data";
   if (!cagelab::report(progress, 1.0)) return Status::error("cancelled");
 

@@ -96,6 +96,144 @@ std::string format_of(const std::string& ext) {
   return "scene";
 }
 
+/// Appends assimp mesh m to the node's entry `b`: its vertices (from the stored geometry when it
+/// matches, re-welded when assimp split them per corner, else as they are) and its polygons.
+/// Counts the points and lines dropped and the meshes re-welded.
+void add_assimp_mesh(const aiMesh& m, const std::vector<StoredPolygonMesh>& stored, bool splits_corners,
+                     EntryBuilder& b, long& dropped, long& rewelded) {
+  // vertex_of[i]: the entry vertex of assimp vertex i.
+  std::vector<int> vertex_of(m.mNumVertices, -1);
+  std::vector<int> stored_of;
+  const long g = stored.empty() ? -1 : match_stored_polygons(m, stored, stored_of);
+  if (g >= 0) {
+    auto it = b.stored_block.find(g);
+    int base;
+    if (it != b.stored_block.end()) {
+      base = it->second;
+    } else {
+      base = static_cast<int>(b.positions.size() / 3);
+      b.stored_block[g] = base;
+      const std::vector<double>& P = stored[static_cast<size_t>(g)].positions;
+      b.positions.insert(b.positions.end(), P.begin(), P.end());
+    }
+    for (unsigned i = 0; i < m.mNumVertices; ++i)
+      if (stored_of[i] >= 0) vertex_of[i] = base + stored_of[i];
+  } else if (splits_corners && per_corner_layout(m) && m.mNumFaces > 0) {
+    // Re-weld: bit-identical positions become one vertex, in order of first use.
+    struct Key {
+      float x, y, z;
+      bool operator<(const Key& o) const { return std::memcmp(this, &o, sizeof(Key)) < 0; }
+    };
+    std::map<Key, int> seen;
+    for (unsigned i = 0; i < m.mNumVertices; ++i) {
+      Key key{m.mVertices[i].x, m.mVertices[i].y, m.mVertices[i].z};
+      auto [it, fresh] = seen.emplace(key, static_cast<int>(b.positions.size() / 3));
+      if (fresh) {
+        b.positions.push_back(m.mVertices[i].x);
+        b.positions.push_back(m.mVertices[i].y);
+        b.positions.push_back(m.mVertices[i].z);
+      }
+      vertex_of[i] = it->second;
+    }
+    b.stored_order = false;
+    ++rewelded;
+  } else {
+    const int base = static_cast<int>(b.positions.size() / 3);
+    for (unsigned i = 0; i < m.mNumVertices; ++i) {
+      b.positions.push_back(m.mVertices[i].x);
+      b.positions.push_back(m.mVertices[i].y);
+      b.positions.push_back(m.mVertices[i].z);
+      vertex_of[i] = base + static_cast<int>(i);
+    }
+  }
+  for (unsigned f = 0; f < m.mNumFaces; ++f) {
+    const aiFace& face = m.mFaces[f];
+    if (face.mNumIndices < 3) {
+      ++dropped;
+      continue;
+    }
+    std::vector<int> poly(face.mNumIndices);
+    for (unsigned c = 0; c < face.mNumIndices; ++c) poly[c] = vertex_of[face.mIndices[c]];
+    b.polygons.push_back(std::move(poly));
+  }
+}
+
+/// The entry's mesh in scene coordinates (M: the node's world transform; a mirroring M keeps the
+/// faces outward), triangles and quads as mesh.h keeps them; fails on non-finite or too large
+/// positions.
+Status entry_mesh(const EntryBuilder& b, const Eigen::Matrix4d& M, const std::string& path, const std::string& name,
+                  Mesh& mesh) {
+  const long nv = static_cast<long>(b.positions.size() / 3);
+  mesh.V.resize(nv, 3);
+  const Eigen::Matrix3d A = M.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = M.topRightCorner<3, 1>();
+  for (long i = 0; i < nv; ++i) {
+    const Eigen::Vector3d p(b.positions[3 * i], b.positions[3 * i + 1], b.positions[3 * i + 2]);
+    mesh.V.row(i) = (A * p + t).transpose();
+  }
+  const bool mirror = A.determinant() < 0;
+  long tris = 0, quads = 0;
+  for (const auto& p : b.polygons) tris += static_cast<long>(p.size()) - 2, quads += p.size() == 4;
+  mesh.F.resize(tris, 3);
+  mesh.Q.resize(quads, 4);
+  mesh.QF.resize(quads);
+  long r = 0, q = 0;
+  for (const auto& p : b.polygons) {
+    if (p.size() == 4) {  // kept as a quad (mesh.h): (a, b, c), (a, c, d), reversed when mirrored
+      const int a = p[0], bb = mirror ? p[3] : p[1], c = p[2], d = mirror ? p[1] : p[3];
+      mesh.Q.row(q) << a, bb, c, d;
+      mesh.QF(q++) = static_cast<int>(r);
+      mesh.F.row(r++) << a, bb, c;
+      mesh.F.row(r++) << a, c, d;
+      continue;
+    }
+    for (size_t c = 1; c + 1 < p.size(); ++c, ++r) {
+      mesh.F(r, 0) = p[0];
+      mesh.F(r, 1) = mirror ? p[c + 1] : p[c];
+      mesh.F(r, 2) = mirror ? p[c] : p[c + 1];
+    }
+  }
+  mesh.polygon_count = static_cast<long>(b.polygons.size());
+  mesh.triangulated = tris != mesh.polygon_count;
+  for (const auto& p : b.polygons) mesh.large_polygons += p.size() > 4;
+  if (!mesh.V.allFinite()) return Status::error(path + ": node '" + name + "' has non-finite vertex positions");
+  int column = 0;  // finite, but too large to compute with (cagelab/value_limits.h)
+  const long big = first_row_beyond(mesh.V, kMaxCoordinate, &column);
+  if (big >= 0)
+    return Status::error(path + ": node '" + name + "' " +
+                         too_large_text("vertex " + std::to_string(big + 1) + " coordinate", mesh.V(big, column),
+                                        kMaxCoordinate));
+  return Status::success();
+}
+
+/// Fails naming the face when a face of m refers past its vertices.
+Status check_face_indices(const aiMesh& m, const std::string& path) {
+  for (unsigned f = 0; f < m.mNumFaces; ++f)
+    for (unsigned c = 0; c < m.mFaces[f].mNumIndices; ++c)
+      if (m.mFaces[f].mIndices[c] >= m.mNumVertices)
+        return Status::error(path + ": mesh '" + std::string(m.mName.C_Str()) + "' face " + std::to_string(f) +
+                             " refers to vertex " + std::to_string(m.mFaces[f].mIndices[c]) + " of " +
+                             std::to_string(m.mNumVertices));
+  return Status::success();
+}
+
+/// The polygon meshes stored in an FBX or Collada file (assimp splits their vertices per corner),
+/// or none with a warning in `warn` when they cannot be read.
+std::vector<StoredPolygonMesh> read_stored_geometry(const std::string& path, const std::string& ext, Status& warn) {
+  std::vector<StoredPolygonMesh> stored;
+  if (ext != ".fbx" && ext != ".dae") return stored;
+  std::string bytes;
+  Status r = io_detail::read_file_to_string(path, bytes);
+  if (r)
+    r = ext == ".fbx" ? read_fbx_polygon_meshes(bytes, path, stored) : read_collada_polygon_meshes(bytes, path, stored);
+  if (!r) {
+    stored.clear();
+    warn.warnings.push_back(path + ": cannot read the stored geometry (" + r.message +
+                            "); vertices are re-welded in order of first use");
+  }
+  return stored;
+}
+
 }  // namespace
 
 bool is_scene_file(const std::string& path) {
@@ -126,20 +264,8 @@ Status read_scene(const std::string& path, SceneFile& out) {
 
   // assimp's FBX and Collada importers split vertices per face corner: read the stored geometries
   // to undo it.
-  std::vector<StoredPolygonMesh> stored;
   Status warn;
-  if (ext == ".fbx" || ext == ".dae") {
-    std::string bytes;
-    Status r = io_detail::read_file_to_string(path, bytes);
-    if (r)
-      r = ext == ".fbx" ? read_fbx_polygon_meshes(bytes, path, stored)
-                        : read_collada_polygon_meshes(bytes, path, stored);
-    if (!r) {
-      stored.clear();
-      warn.warnings.push_back(path + ": cannot read the stored geometry (" + r.message +
-                              "); vertices are re-welded in order of first use");
-    }
-  }
+  const std::vector<StoredPolygonMesh> stored = read_stored_geometry(path, ext, warn);
   const bool splits_corners = ext == ".fbx" || ext == ".dae";
 
   SceneFile scene;
@@ -175,127 +301,23 @@ Status read_scene(const std::string& path, SceneFile& out) {
             return;
           }
           const aiMesh& m = *sc->mMeshes[node->mMeshes[k]];
-          for (unsigned f = 0; f < m.mNumFaces; ++f)
-            for (unsigned c = 0; c < m.mFaces[f].mNumIndices; ++c)
-              if (m.mFaces[f].mIndices[c] >= m.mNumVertices) {
-                failure =
-                    Status::error(path + ": mesh '" + std::string(m.mName.C_Str()) + "' face " + std::to_string(f) +
-                                  " refers to vertex " + std::to_string(m.mFaces[f].mIndices[c]) + " of " +
-                                  std::to_string(m.mNumVertices));
-                return;
-              }
+          failure = check_face_indices(m, path);
+          if (!failure) return;
           mesh_names += (mesh_names.empty() ? "" : " + ") + std::string(m.mName.C_Str());
           ++meshes_used;
-          // vertex_of[i]: the entry vertex of assimp vertex i.
-          std::vector<int> vertex_of(m.mNumVertices, -1);
-          std::vector<int> stored_of;
-          const long g = stored.empty() ? -1 : match_stored_polygons(m, stored, stored_of);
-          if (g >= 0) {
-            auto it = b.stored_block.find(g);
-            int base;
-            if (it != b.stored_block.end()) {
-              base = it->second;
-            } else {
-              base = static_cast<int>(b.positions.size() / 3);
-              b.stored_block[g] = base;
-              const std::vector<double>& P = stored[static_cast<size_t>(g)].positions;
-              b.positions.insert(b.positions.end(), P.begin(), P.end());
-            }
-            for (unsigned i = 0; i < m.mNumVertices; ++i)
-              if (stored_of[i] >= 0) vertex_of[i] = base + stored_of[i];
-          } else if (splits_corners && per_corner_layout(m) && m.mNumFaces > 0) {
-            // Re-weld: bit-identical positions become one vertex, in order of first use.
-            struct Key {
-              float x, y, z;
-              bool operator<(const Key& o) const { return std::memcmp(this, &o, sizeof(Key)) < 0; }
-            };
-            std::map<Key, int> seen;
-            for (unsigned i = 0; i < m.mNumVertices; ++i) {
-              Key key{m.mVertices[i].x, m.mVertices[i].y, m.mVertices[i].z};
-              auto [it, fresh] = seen.emplace(key, static_cast<int>(b.positions.size() / 3));
-              if (fresh) {
-                b.positions.push_back(m.mVertices[i].x);
-                b.positions.push_back(m.mVertices[i].y);
-                b.positions.push_back(m.mVertices[i].z);
-              }
-              vertex_of[i] = it->second;
-            }
-            b.stored_order = false;
-            ++rewelded;
-          } else {
-            const int base = static_cast<int>(b.positions.size() / 3);
-            for (unsigned i = 0; i < m.mNumVertices; ++i) {
-              b.positions.push_back(m.mVertices[i].x);
-              b.positions.push_back(m.mVertices[i].y);
-              b.positions.push_back(m.mVertices[i].z);
-              vertex_of[i] = base + static_cast<int>(i);
-            }
-          }
-          for (unsigned f = 0; f < m.mNumFaces; ++f) {
-            const aiFace& face = m.mFaces[f];
-            if (face.mNumIndices < 3) {
-              ++dropped;
-              continue;
-            }
-            std::vector<int> poly(face.mNumIndices);
-            for (unsigned c = 0; c < face.mNumIndices; ++c) poly[c] = vertex_of[face.mIndices[c]];
-            b.polygons.push_back(std::move(poly));
-          }
+          add_assimp_mesh(m, stored, splits_corners, b, dropped, rewelded);
         }
         if (meshes_used > 0 && !b.polygons.empty()) {
           Mesh mesh;
-          const long nv = static_cast<long>(b.positions.size() / 3);
-          mesh.V.resize(nv, 3);
-          const Eigen::Matrix3d A = M.topLeftCorner<3, 3>();
-          const Eigen::Vector3d t = M.topRightCorner<3, 1>();
-          for (long i = 0; i < nv; ++i) {
-            const Eigen::Vector3d p(b.positions[3 * i], b.positions[3 * i + 1], b.positions[3 * i + 2]);
-            mesh.V.row(i) = (A * p + t).transpose();
-          }
-          const bool mirror = A.determinant() < 0;
-          long tris = 0, quads = 0;
-          for (const auto& p : b.polygons) tris += static_cast<long>(p.size()) - 2, quads += p.size() == 4;
-          mesh.F.resize(tris, 3);
-          mesh.Q.resize(quads, 4);
-          mesh.QF.resize(quads);
-          long r = 0, q = 0;
-          for (const auto& p : b.polygons) {
-            if (p.size() == 4) {  // kept as a quad (mesh.h): (a, b, c), (a, c, d), reversed when mirrored
-              const int a = p[0], bb = mirror ? p[3] : p[1], c = p[2], d = mirror ? p[1] : p[3];
-              mesh.Q.row(q) << a, bb, c, d;
-              mesh.QF(q++) = static_cast<int>(r);
-              mesh.F.row(r++) << a, bb, c;
-              mesh.F.row(r++) << a, c, d;
-              continue;
-            }
-            for (size_t c = 1; c + 1 < p.size(); ++c, ++r) {
-              mesh.F(r, 0) = p[0];
-              mesh.F(r, 1) = mirror ? p[c + 1] : p[c];
-              mesh.F(r, 2) = mirror ? p[c] : p[c + 1];
-            }
-          }
-          mesh.polygon_count = static_cast<long>(b.polygons.size());
-          mesh.triangulated = tris != mesh.polygon_count;
-          for (const auto& p : b.polygons) mesh.large_polygons += p.size() > 4;
-          if (!mesh.V.allFinite()) {
-            failure = Status::error(path + ": node '" + name + "' has non-finite vertex positions");
-            return;
-          }
-          int column = 0;  // finite, but too large to compute with (cagelab/value_limits.h)
-          const long big = first_row_beyond(mesh.V, kMaxCoordinate, &column);
-          if (big >= 0) {
-            failure = Status::error(path + ": node '" + name + "' " +
-                                    too_large_text("vertex " + std::to_string(big + 1) + " coordinate",
-                                                   mesh.V(big, column), kMaxCoordinate));
-            return;
-          }
+          failure = entry_mesh(b, M, path, name, mesh);
+          if (!failure) return;
           SceneMeshInfo info;
           info.node_name = name;
           info.mesh_name = mesh_names;
           info.node_path = node_path;
-          info.vertices = nv;
+          info.vertices = mesh.vertex_count();
           info.faces = mesh.polygon_count;
-          info.triangles = tris;
+          info.triangles = mesh.face_count();
           info.mesh_count = meshes_used;
           info.stored_order = b.stored_order;
           scene.nodes[node_index].entry = static_cast<long>(scene.meshes.size());

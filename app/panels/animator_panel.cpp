@@ -13,7 +13,6 @@
 #include "app/state/commands.h"
 #include "app/panels/panels.h"
 #include "app/io/video_export.h"
-#include "app/viewer/video_capture.h"
 
 namespace cagelab::app {
 namespace {
@@ -286,7 +285,7 @@ void draw_exports(AppState& s) {
     ImGui::TextDisabled("%ld frames at %dx%d (the canvas)", animation_track(s).frame_count(a.record_fps),
                         s.ui.canvas_width, s.ui.canvas_height);
     ImGui::BeginDisabled(animation_track(s).empty());
-    if (ImGui::Button("Record", ImVec2(-1, 0))) start_recording(s, make_canvas_frame_renderer());
+    if (ImGui::Button("Record", ImVec2(-1, 0))) a.record_requested = true;  // started by the viewer, which owns GL
     ImGui::EndDisabled();
     ImGui::TreePop();
   }

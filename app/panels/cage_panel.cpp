@@ -1,5 +1,5 @@
-// Cage panel: load / save, draw, sphere size, coordinates, Compute Weights (background, progress,
-// Cancel), weights files and the cage check.
+// Cage panel: load / save, draw, sphere size, coordinates, Compute Weights and Compute Several
+// (background, progress, Cancel), weights files and the cage check.
 #include <algorithm>
 #include <filesystem>
 
@@ -59,12 +59,8 @@ void draw_generate_cage(AppState& s) {
   ImGui::Unindent();
 }
 
-}  // namespace
-
-void draw_cage_panel(AppState& s) {
-  if (!ImGui::CollapsingHeader("Cage", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::PushID("cage");
-  auto& r = s.view.render;
+/// The cage's file name and counts, Load, Save and Rest pose, and Generate cage.
+void draw_cage_file(AppState& s) {
   if (s.has_cage()) {
     ImGui::TextWrapped("%s", std::filesystem::path(s.document.cage_path).filename().string().c_str());
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", s.document.cage_path.c_str());
@@ -87,14 +83,10 @@ void draw_cage_panel(AppState& s) {
   ImGui::EndDisabled();
   draw_generate_cage(s);
 
-  ImGui::Checkbox("Draw", &r.draw_cage);
-  ImGui::SameLine();
-  ImGui::Checkbox("Handles", &r.draw_handles);
-  float size = static_cast<float>(s.view.handle_size_percent);
-  ImGui::SetNextItemWidth(-ImGui::CalcTextSize("Sphere size").x - ImGui::GetStyle().ItemInnerSpacing.x);
-  if (ImGui::SliderFloat("Sphere size", &size, 0.05f, 5.0f, "%.2f %% diag", ImGuiSliderFlags_Logarithmic))
-    s.view.handle_size_percent = std::clamp(size, 0.05f, 10.0f);
+}
 
+/// The coordinate types (a radio button each, with its state) and the chosen type's parameters.
+void draw_coordinate_choice(AppState& s) {
   ImGui::Separator();
   ImGui::TextUnformatted("Coordinates");
   std::vector<CoordKind> kinds = {CoordKind::None};
@@ -139,19 +131,44 @@ void draw_cage_panel(AppState& s) {
       ImGui::SetTooltip("%s (%g-%g)", p.help, p.ui_min, p.ui_max);
   }
 
+}
+
+/// Compute Weights, Compute Several, the running job's progress and Cancel, and the weights files.
+void draw_compute(AppState& s) {
   const bool busy = s.ui.worker.busy();
   ImGui::BeginDisabled(busy || !s.has_character() || !s.has_cage());
-  if (ImGui::Button("Compute Weights")) {
-    std::vector<CoordKind> todo;
-    if (s.document.coords == CoordKind::None) todo = {CoordKind::MeanValue, CoordKind::Green};
-    else
-      todo = {s.document.coords};
-    if (!start_compute_weights(s, todo)) report(s, MessageLevel::Info, "those weights are already computed");
-  }
+  ImGui::BeginDisabled(s.document.coords == CoordKind::None);
+  if (ImGui::Button("Compute Weights") && !start_compute_weights(s, {s.document.coords}))
+    report(s, MessageLevel::Info, "those weights are already computed");
+  ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("Computes the chosen coordinates (both with No coords) in the background");
+    ImGui::SetTooltip(s.document.coords == CoordKind::None ? "Choose a coordinate type above first"
+                                                           : "Computes the chosen coordinates in the background");
   ImGui::SameLine();
-  if (ImGui::Button("Compute both")) start_compute_weights(s, {CoordKind::MeanValue, CoordKind::Green});
+  if (ImGui::Button("Compute Several...")) ImGui::OpenPopup("compute_several");
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Computes the checked types one after another, for comparing them");
+  if (ImGui::BeginPopup("compute_several")) {
+    std::vector<char>& checked = s.ui.compute_several;
+    checked.resize(coord_types().size(), 0);
+    std::vector<CoordKind> todo;
+    for (size_t i = 0; i < coord_types().size(); ++i) {
+      const CoordType& t = coord_types()[i];
+      const bool ready = cached_binding(s, t.kind) != nullptr;
+      bool on = checked[i] && !ready;
+      ImGui::BeginDisabled(ready);
+      if (ImGui::Checkbox((std::string(t.label) + (ready ? "  (ready)" : "")).c_str(), &on)) checked[i] = on;
+      ImGui::EndDisabled();
+      if (on) todo.push_back(t.kind);
+    }
+    ImGui::BeginDisabled(todo.empty());
+    if (ImGui::Button("Compute")) {
+      start_compute_weights(s, todo);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndDisabled();
+    ImGui::EndPopup();
+  }
   ImGui::EndDisabled();
   if (busy) {
     char overlay[64];
@@ -170,28 +187,50 @@ void draw_cage_panel(AppState& s) {
   if (ImGui::Button("Save Weights...")) open_file_dialog(s, FileAction::SaveWeights);
   ImGui::EndDisabled();
 
-  if (s.has_cage()) {
-    ImGui::Separator();
-    const CageReport& c = s.scene.cage_report;
-    yes_no("Closed", c.closed, "yes", "no: holes");
-    yes_no("Manifold", c.manifold, "yes", "no");
-    yes_no("Orientation", c.consistently_oriented && c.orientation == CageOrientation::Outward, "outward",
-           !c.consistently_oriented ? "inconsistent" : c.orientation == CageOrientation::Inward ? "inward" : "unknown");
-    if (c.orientation == CageOrientation::Inward) {
-      ImGui::SameLine();
-      if (ImGui::SmallButton("Flip")) apply(s, FlipCageOrientation{});
-    }
-    if (c.degenerate_faces > 0) yes_no("Faces", false, "", (std::to_string(c.degenerate_faces) + " degenerate").c_str());
-    if (s.has_character()) {
-      if (s.scene.vertices_outside < 0) {
-        ImGui::TextDisabled("Vertices outside: checking...");
-      } else {
-        const std::string t = std::to_string(s.scene.vertices_outside) + " of " +
-                              std::to_string(s.document.character->vertex_count());
-        yes_no("Outside", s.scene.vertices_outside == 0, "none", t.c_str());
-      }
+}
+
+/// The cage check: closed, manifold, outward (with Flip), degenerate faces, character vertices outside.
+void draw_cage_check(AppState& s) {
+  ImGui::Separator();
+  const CageReport& c = s.scene.cage_report;
+  yes_no("Closed", c.closed, "yes", "no: holes");
+  yes_no("Manifold", c.manifold, "yes", "no");
+  yes_no("Orientation", c.consistently_oriented && c.orientation == CageOrientation::Outward, "outward",
+         !c.consistently_oriented ? "inconsistent" : c.orientation == CageOrientation::Inward ? "inward" : "unknown");
+  if (c.orientation == CageOrientation::Inward) {
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Flip")) apply(s, FlipCageOrientation{});
+  }
+  if (c.degenerate_faces > 0) yes_no("Faces", false, "", (std::to_string(c.degenerate_faces) + " degenerate").c_str());
+  if (s.has_character()) {
+    if (s.scene.vertices_outside < 0) {
+      ImGui::TextDisabled("Vertices outside: checking...");
+    } else {
+      const std::string t = std::to_string(s.scene.vertices_outside) + " of " +
+                            std::to_string(s.document.character->vertex_count());
+      yes_no("Outside", s.scene.vertices_outside == 0, "none", t.c_str());
     }
   }
+}
+
+}  // namespace
+
+void draw_cage_panel(AppState& s) {
+  if (!ImGui::CollapsingHeader("Cage", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::PushID("cage");
+  draw_cage_file(s);
+  auto& r = s.view.render;
+  ImGui::Checkbox("Draw", &r.draw_cage);
+  ImGui::SameLine();
+  ImGui::Checkbox("Handles", &r.draw_handles);
+  float size = static_cast<float>(s.view.handle_size_percent);
+  ImGui::SetNextItemWidth(-ImGui::CalcTextSize("Sphere size").x - ImGui::GetStyle().ItemInnerSpacing.x);
+  if (ImGui::SliderFloat("Sphere size", &size, 0.05f, 5.0f, "%.2f %% diag", ImGuiSliderFlags_Logarithmic))
+    s.view.handle_size_percent = std::clamp(size, 0.05f, 10.0f);
+
+  draw_coordinate_choice(s);
+  draw_compute(s);
+  if (s.has_cage()) draw_cage_check(s);
   ImGui::PopID();
 }
 

@@ -162,7 +162,7 @@ void draw_dialogs(AppState& s) {
   // File browser: first the one the state asked for.
   if (s.ui.dialog_request != FileAction::None)
     open_file_dialog(s, std::exchange(s.ui.dialog_request, FileAction::None));
-  if (s.ui.browser.is_open() && s.ui.browser.draw(s.ui.recent_files)) {
+  if (s.ui.browser.is_open() && draw_file_browser(s.ui.browser, s.ui.recent_files)) {
     const FileAction a = s.ui.browser_action;
     s.ui.browser_action = FileAction::None;
     run_file_action(s, a, s.ui.browser.chosen());

@@ -26,6 +26,9 @@ void draw_help_window(AppState& s);  ///< panels/help_window.cpp: the shortcuts 
 /// Modals: messages, the file browser (and the one UiState::dialog_request asks for), the "character or
 /// cage?" question for a dropped mesh.
 void draw_dialogs(AppState& s);  ///< panels/dialogs.cpp
+/// Draws the file dialog while it is open; true once, in the frame the user confirms a path
+/// (then b.chosen()). panels/file_browser.cpp
+bool draw_file_browser(FileBrowser& b, const std::vector<std::string>& recent_files = {});
 
 /// Opens the file browser for an action (the right title, filters and folder).
 void open_file_dialog(AppState& s, FileAction action);

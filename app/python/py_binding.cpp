@@ -1,6 +1,6 @@
 // cagelab.bind, cagelab.Binding, load_weights and the table of coordinate types.
 #include "app/python/py_common.h"
-#include "cagelab/bind.h"
+#include "app/state/coords_compute.h"
 #include "cagelab/coord_types.h"
 #include "cagelab/read_binding.h"
 #include "cagelab/weights_io.h"
@@ -9,7 +9,7 @@ namespace cagelab::python {
 
 Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out,
                         const Progress& progress, const BindOptions& options) {
-  return cagelab::bind(character, cage, kind, out, progress, options);
+  return app::compute_binding(character, cage, kind, out, progress, options);
 }
 
 CoordKind coord_kind_argument(const std::string& token) {
@@ -45,6 +45,8 @@ BindOptions bind_options_argument(int threads, const py::kwargs& params) {
 
 namespace {
 
+using namespace pybind11::literals;
+
 Binding bind_from_python(const py::object& character, const py::object& cage, const std::string& coords, int threads,
                          const py::object& progress, const py::kwargs& params) {
   const CoordKind kind = coord_kind_argument(coords);
@@ -69,33 +71,19 @@ Eigen::MatrixXd pose_argument(const py::object& P, long cage_vertices) {
 }
 
 py::dict param_dict(const CoordParam& p) {
-  py::dict d;
-  d["key"] = p.key;
-  d["label"] = p.label;
-  d["help"] = p.help;
-  d["min"] = p.min;
-  d["max"] = p.max;
-  d["default"] = p.fallback;
-  d["integer"] = p.integer;
-  return d;
+  return py::dict("key"_a = p.key, "label"_a = p.label, "help"_a = p.help, "min"_a = p.min, "max"_a = p.max,
+                  "default"_a = p.fallback, "integer"_a = p.integer);
 }
 
 py::dict type_dict(const CoordType& t) {
-  py::dict d;
-  d["token"] = t.token;
-  d["aliases"] = py::str(t.aliases).attr("split")();
-  d["label"] = t.label;
-  d["reference"] = t.reference;
-  d["face_terms"] = t.face_terms;
-  d["on_grid"] = t.on_grid;
   py::list params;
   for (const CoordParam& p : coord_params())
     if (t.takes(p.id)) params.append(p.key);
-  d["params"] = params;
-  d["non_negative"] = holds_word(t.non_negative);
-  d["linear_precision"] = holds_word(t.linear_precision);
-  d["interpolating"] = holds_word(t.interpolating);
-  return d;
+  return py::dict("token"_a = t.token, "aliases"_a = py::str(t.aliases).attr("split")(), "label"_a = t.label,
+                  "reference"_a = t.reference, "face_terms"_a = t.face_terms, "on_grid"_a = t.on_grid,
+                  "params"_a = params, "non_negative"_a = holds_word(t.non_negative),
+                  "linear_precision"_a = holds_word(t.linear_precision),
+                  "interpolating"_a = holds_word(t.interpolating));
 }
 
 /// The entries of a table (coord_types(), coord_params()) as a list of dicts.

@@ -7,6 +7,8 @@
 namespace cagelab::python {
 namespace {
 
+using namespace pybind11::literals;
+
 Mesh make_mesh(const py::object& V, const py::object& F) {
   Mesh m;
   m.V = points_from_array(V, "V", -1, "n×3");
@@ -32,31 +34,20 @@ void set_triangles(Mesh& m, const py::object& F) {
 }
 
 py::dict cage_report_dict(const Mesh& cage, const py::object& character, int threads) {
-  const CageReport r = check_cage(cage);
+  const CageReport r = check_cage(cage, threads);
   const BoundingBox box = bounding_box(cage.V);
-  py::dict d;
-  d["vertices"] = r.vertices;
-  d["faces"] = r.faces;
-  d["triangles"] = cage.face_count();
-  d["bbox_min"] = py::make_tuple(box.min(0), box.min(1), box.min(2));
-  d["bbox_max"] = py::make_tuple(box.max(0), box.max(1), box.max(2));
-  d["diagonal"] = bbox_diagonal(cage.V);
-  d["edges"] = r.edges;
-  d["boundary_edges"] = r.boundary_edges;
-  d["non_manifold_edges"] = r.non_manifold_edges;
-  d["non_manifold_vertices"] = r.non_manifold_vertices;
-  d["inconsistent_edges"] = r.inconsistent_edges;
-  d["degenerate_faces"] = r.degenerate_faces;
-  d["unreferenced_vertices"] = r.unreferenced_vertices;
-  d["closed"] = r.closed;
-  d["manifold"] = r.manifold;
-  d["consistently_oriented"] = r.consistently_oriented;
-  d["signed_volume"] = r.signed_volume;
-  d["orientation"] = r.orientation == CageOrientation::Outward  ? "outward"
-                     : r.orientation == CageOrientation::Inward ? "inward"
-                                                                : "unknown";
-  d["ok"] = r.ok();
-  d["summary"] = cage_report_summary(r);
+  const char* orientation = r.orientation == CageOrientation::Outward  ? "outward"
+                            : r.orientation == CageOrientation::Inward ? "inward"
+                                                                       : "unknown";
+  py::dict d("vertices"_a = r.vertices, "faces"_a = r.faces, "triangles"_a = cage.face_count(),
+             "bbox_min"_a = py::make_tuple(box.min(0), box.min(1), box.min(2)),
+             "bbox_max"_a = py::make_tuple(box.max(0), box.max(1), box.max(2)), "diagonal"_a = bbox_diagonal(cage.V),
+             "edges"_a = r.edges, "boundary_edges"_a = r.boundary_edges, "non_manifold_edges"_a = r.non_manifold_edges,
+             "non_manifold_vertices"_a = r.non_manifold_vertices, "inconsistent_edges"_a = r.inconsistent_edges,
+             "degenerate_faces"_a = r.degenerate_faces, "unreferenced_vertices"_a = r.unreferenced_vertices,
+             "closed"_a = r.closed, "manifold"_a = r.manifold, "consistently_oriented"_a = r.consistently_oriented,
+             "signed_volume"_a = r.signed_volume, "orientation"_a = orientation, "ok"_a = r.ok(),
+             "summary"_a = cage_report_summary(r));
   if (!character.is_none()) {
     const Mesh& c = mesh_argument(character, "character");
     std::vector<int> outside;

@@ -56,6 +56,8 @@ struct AnimationState {
   bool record_video = false;  ///< MP4 through ffmpeg instead of a PNG sequence
   std::string record_folder = "frames";
   std::string record_video_path = "animation.mp4";
+  /// Record was pressed: the viewer starts the recording with a renderer of its GL context.
+  bool record_requested = false;
 
   std::shared_ptr<AnimationJob> job;
 };

@@ -19,9 +19,9 @@
 
 #include "app/state/animation_state.h"
 #include "app/state/cage_gen_state.h"
-#include "app/state/fbx_importer_state.h"
 #include "app/state/compare_view.h"
-#include "app/panels/file_browser.h"
+#include "app/state/fbx_importer_state.h"
+#include "app/state/file_browser.h"
 #include "app/state/weights_worker.h"
 #include "cagelab/cage_check.h"
 #include "cagelab/coord_types.h"
@@ -206,6 +206,7 @@ struct UiState {
   WeightsWorker worker;
   std::vector<CoordKind> worker_kinds;  ///< what the running job computes
   bool auto_bind = true;  ///< bind in the background after loading a character or a cage
+  std::vector<char> compute_several;  ///< the Cage panel's "Compute Several" choices, by coord_types() row
   CageGenUi cage_gen;     ///< Generate cage… (cage_gen_state.h)
 
   // Snapshots

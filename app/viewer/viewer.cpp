@@ -22,6 +22,7 @@
 #include "app/viewer/compare_renderer.h"
 #include "app/viewer/interaction.h"
 #include "app/viewer/scripted_run.h"
+#include "app/viewer/video_capture.h"
 #include "app/panels/panels.h"
 #include "app/state/session.h"
 #include "app/state/settings.h"
@@ -335,6 +336,10 @@ void Viewer::layout_and_panels() {
   s.ui.right_width = right;
   draw_help_window(s);
   draw_dialogs(s);
+  if (s.animation.record_requested) {
+    s.animation.record_requested = false;
+    start_recording(s, make_canvas_frame_renderer());
+  }
 
   // The canvas: what the side panels leave, in framebuffer pixels.
   const ImVec2 lo(vp->WorkPos.x + left, top);
@@ -534,7 +539,7 @@ bool Viewer::frame() {
   fill_panel_backgrounds(fbh, window_clear);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   if (keep_window_image_) last_window_image_ = render::read_pixels(0, 0, fbw, fbh);
-  if (s.ui.snapshot_requested) take_snapshot();
+  if (s.ui.snapshot_requested) (void)take_snapshot();  // failures are reported to the user inside
   glfwSwapBuffers(window_);
 
   update_title();

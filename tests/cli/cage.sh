@@ -11,12 +11,7 @@ assets="$4"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-fails=0
-check() {  # check DESCRIPTION COMMAND...
-  local what="$1"
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAILED: $what"; fails=$((fails + 1)); fi
-}
+source "$(dirname "$0")/check_lib.sh"
 
 vertex_count() {  # vertex_count FILE: from `cagelab info`
   "$exe" info "$1" | sed -n 's/^.*: \([0-9]*\) vertices, .*$/\1/p' | head -1
@@ -88,5 +83,4 @@ for rel in arm/arm.obj manhead/ManHead.obj ogre/Ogre.obj spikybox/SpikyBox.obj; 
   check "cage of $rel" "$exe" cage --mesh "$shared/$rel" -o "$out"
   check "it is valid" cage_ok "$shared/$rel" "$out" 150
 done
-[ $fails -eq 0 ] || { echo "$fails checks failed"; exit 1; }
-echo "cagelab cage OK"
+finish "cagelab cage OK"

@@ -11,12 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 "$exe" compare --help > /dev/null 2>&1 || { echo "FAILED: cagelab compare --help"; exit 1; }
 
-fails=0
-check() {  # check DESCRIPTION COMMAND...
-  local what="$1"
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAILED: $what"; fails=$((fails + 1)); fi
-}
+source "$(dirname "$0")/check_lib.sh"
 
 scene=(--mesh "$data/character.obj" --cage "$data/cage.obj")
 header="coords,bind_seconds,weight_bytes,min_weight,negative_share,locality_support_share,locality_falloff_radius,locality_falloff_mean_distance,smoothness_dirichlet,rest_error,pose_max_diff,pose_rms_diff,non_negative,linear_precision,interpolating"
@@ -110,5 +105,4 @@ check "a type listed twice" one_line_error "twice" "${scene[@]}" --coords mvc,gr
 check "missing mesh file" one_line_error "no_such.obj" --mesh "$tmp/no_such.obj" --cage "$data/cage.obj" --coords mvc
 check "pose with the wrong vertex count" one_line_error "vertices" "${scene[@]}" --coords mvc --pose "$data/character.obj"
 
-[ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
-echo "all compare checks passed"
+finish "all compare checks passed"

@@ -10,18 +10,7 @@ data="$2/compare"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-fails=0
-check() {  # check DESCRIPTION COMMAND...
-  local what="$1"
-  shift
-  if "$@" > "$tmp/last.out" 2> "$tmp/last.err"; then
-    echo "ok: $what"
-  else
-    echo "FAILED: $what"
-    cat "$tmp/last.out" "$tmp/last.err"
-    fails=$((fails + 1))
-  fi
-}
+source "$(dirname "$0")/check_lib.sh"
 
 mapfile -t types < <("$exe" coords --tokens)
 [ ${#types[@]} -ge 3 ] || { echo "FAILED: cagelab coords --tokens listed ${#types[@]} types"; exit 1; }
@@ -120,5 +109,4 @@ for t in "${types[@]}"; do
   check "$t: render wrote 3 frames" test "$(ls "$tmp/$t/render" | wc -l)" -eq 3
 done
 
-[ $fails -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
-echo "all checks passed"
+finish "all checks passed"

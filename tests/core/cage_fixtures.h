@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <initializer_list>
 #include <map>
 #include <random>
 #include <utility>
@@ -171,6 +172,29 @@ inline cagelab::Mesh scaled(cagelab::Mesh m, double s) {
 }
 
 /// Largest row distance between two #V×3 matrices.
+/// Calls fn(X) (1×3) at points very close to every fifth face of `c`: four anchors (inside the face,
+/// in its plane outside it, on an edge, on a vertex), each offset by h × the bbox diagonal for every h
+/// of `offsets`, into the cage (-n), along the face's plane both ways, and also outward (+n) when
+/// `outward` is set.
+template <class Fn>
+void for_each_near_face_point(const cagelab::Mesh& c, std::initializer_list<double> offsets, bool outward, Fn fn) {
+  const double L = (c.V.colwise().maxCoeff() - c.V.colwise().minCoeff()).norm();
+  for (Eigen::Index f = 0; f < c.F.rows(); f += 5) {
+    const Eigen::RowVector3d a = c.V.row(c.F(f, 0)), b = c.V.row(c.F(f, 1)), cc = c.V.row(c.F(f, 2));
+    const Eigen::RowVector3d n = (b - a).cross(cc - a).normalized();
+    const Eigen::RowVector3d inplane = n.cross(b - a).normalized();
+    const Eigen::RowVector3d anchors[4] = {0.2 * a + 0.3 * b + 0.5 * cc,  // on the face
+                                           1.3 * a - 0.1 * b - 0.2 * cc,  // in its plane, outside
+                                           0.6 * a + 0.4 * b,             // on an edge
+                                           a};                            // on a vertex
+    std::vector<Eigen::RowVector3d> dirs = {-n, inplane, -inplane};
+    if (outward) dirs.push_back(n);
+    for (const auto& p : anchors)
+      for (double h : offsets)
+        for (const Eigen::RowVector3d& dir : dirs) fn(Eigen::MatrixXd(p + h * L * dir));
+  }
+}
+
 inline double max_row_distance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
   return (A - B).rowwise().norm().maxCoeff();
 }

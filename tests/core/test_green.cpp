@@ -143,22 +143,12 @@ TEST_CASE("Green: reproduction very close to faces, their planes, edges and vert
     const Mesh c = cagelab_test::scaled(cage, scale);
     const double L = bbox_diagonal(c.V);
     double worst = 0;
-    for (Eigen::Index f = 0; f < c.F.rows(); f += 5) {
-      const Eigen::RowVector3d a = c.V.row(c.F(f, 0)), b = c.V.row(c.F(f, 1)), cc = c.V.row(c.F(f, 2));
-      const Eigen::RowVector3d n = (b - a).cross(cc - a).normalized();
-      const Eigen::RowVector3d inplane = n.cross(b - a).normalized();
-      const Eigen::RowVector3d anchors[4] = {0.2 * a + 0.3 * b + 0.5 * cc, 1.3 * a - 0.1 * b - 0.2 * cc,
-                                             0.6 * a + 0.4 * b, a};
-      for (const auto& p : anchors)
-        for (double h : {1e-4, 1e-7, 1e-9, 1e-12, 0.0})
-          for (const Eigen::RowVector3d& dir : {Eigen::RowVector3d(-n), inplane, Eigen::RowVector3d(-inplane)}) {
-            // -n points into the cage; the in-plane offsets leave or enter it depending on the anchor.
-            const Eigen::MatrixXd X = p + h * L * dir;
-            const GC g = green(X, c);
-            worst = std::max(worst, (rest_positions(g, c) - X).norm() / L);
-            CHECK(std::abs(g.Phi.sum() - 1.0) <= 1e-12);
-          }
-    }
+    // -n points into the cage; the in-plane offsets leave or enter it depending on the anchor.
+    cagelab_test::for_each_near_face_point(c, {1e-4, 1e-7, 1e-9, 1e-12, 0.0}, false, [&](const Eigen::MatrixXd& X) {
+      const GC g = green(X, c);
+      worst = std::max(worst, (rest_positions(g, c) - X).norm() / L);
+      CHECK(std::abs(g.Phi.sum() - 1.0) <= 1e-12);
+    });
     INFO("scale " << scale);
     CHECK(worst <= 1e-12);
   }

@@ -138,23 +138,11 @@ TEST_CASE("mean value: stable very close to vertices, edges, faces and face plan
     const Mesh c = cagelab_test::scaled(cage, scale);
     const double L = bbox_diagonal(c.V);
     double worst = 0;
-    for (Eigen::Index f = 0; f < c.F.rows(); f += 5) {
-      const Eigen::RowVector3d a = c.V.row(c.F(f, 0)), b = c.V.row(c.F(f, 1)), cc = c.V.row(c.F(f, 2));
-      const Eigen::RowVector3d n = (b - a).cross(cc - a).normalized();
-      const Eigen::RowVector3d inplane = n.cross(b - a).normalized();
-      const Eigen::RowVector3d anchors[4] = {0.2 * a + 0.3 * b + 0.5 * cc,  // on the face
-                                             1.3 * a - 0.1 * b - 0.2 * cc,  // in its plane, outside
-                                             0.6 * a + 0.4 * b,             // on an edge
-                                             a};                            // on a vertex
-      for (const auto& p : anchors)
-        for (double h : {1e-4, 1e-7, 1e-9, 1e-11, 1e-13})
-          for (const Eigen::RowVector3d& dir : {n, Eigen::RowVector3d(-n), inplane, Eigen::RowVector3d(-inplane)}) {
-            const Eigen::MatrixXd X = p + h * L * dir;
-            const Eigen::MatrixXd W = mvc(X, c);
-            worst = std::max(worst, (W * c.V - X).norm() / L);
-            CHECK(std::abs(W.sum() - 1.0) <= 1e-12);
-          }
-    }
+    cagelab_test::for_each_near_face_point(c, {1e-4, 1e-7, 1e-9, 1e-11, 1e-13}, true, [&](const Eigen::MatrixXd& X) {
+      const Eigen::MatrixXd W = mvc(X, c);
+      worst = std::max(worst, (W * c.V - X).norm() / L);
+      CHECK(std::abs(W.sum() - 1.0) <= 1e-12);
+    });
     INFO("scale " << scale);
     CHECK(worst <= 1e-12);
   }

@@ -8,7 +8,7 @@
 
 namespace cagelab {
 
-struct Status {
+struct [[nodiscard]] Status {
   bool ok = true;
   std::string message;                ///< empty when ok
   std::vector<std::string> warnings;  ///< non-fatal remarks (kept also on success)

@@ -190,18 +190,12 @@ inline Status parse_obj_text(std::string_view text, const std::string& name, Mes
 /// Reads an OBJ from a stream; `name` (usually the file name) prefixes every message.
 /// On failure `out` is left unchanged.
 inline Status read_obj(std::istream& in, const std::string& name, Mesh& out) {
-  std::string text;
-  Status s = io_detail::read_stream_to_string(in, name, text);
-  if (!s) return s;
-  return io_detail::parse_obj_text(text, name, out);
+  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_obj_text(t, n, m); });
 }
 
 /// Reads an OBJ file. On failure `out` is left unchanged and the message names the path (and line).
 inline Status read_obj(const std::string& path, Mesh& out) {
-  io_detail::FileView file;  // mapped, not copied
-  Status s = file.open(path);
-  if (!s) return s;
-  return io_detail::parse_obj_text(file.view(), path, out);
+  return io_detail::parse_file(path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_obj_text(t, n, m); });
 }
 
 }  // namespace cagelab

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <istream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../mesh.h"
@@ -70,44 +71,38 @@ struct PlyElement {
 
 enum class PlyFormat { Ascii, BinaryLE, BinaryBE };
 
-/// Reads one binary scalar at p (which has at least ply_size(t) bytes) as a double.
-inline double ply_read_binary(const unsigned char* p, PlyType t, bool swap) {
+/// Reads one binary scalar at p (which has at least ply_size(t) bytes) as a T: any type as a double;
+/// as an integer (exact for 32-bit values), the integer types only (0 for the float types).
+template <class T>
+T ply_read_binary_as(const unsigned char* p, PlyType t, bool swap) {
   unsigned char b[8];
   const size_t n = ply_size(t);
   if (swap)
     for (size_t i = 0; i < n; ++i) b[i] = p[n - 1 - i];
   else
     std::memcpy(b, p, n);
+  const auto as = [&](auto v) {
+    std::memcpy(&v, b, sizeof v);
+    return static_cast<T>(v);
+  };
   switch (t) {
-    case PlyType::Int8: { int8_t v; std::memcpy(&v, b, 1); return v; }
-    case PlyType::UInt8: { uint8_t v; std::memcpy(&v, b, 1); return v; }
-    case PlyType::Int16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::UInt16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::Int32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::UInt32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::Float32: { float v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::Float64: { double v; std::memcpy(&v, b, 8); return v; }
+    case PlyType::Int8: return as(int8_t{});
+    case PlyType::UInt8: return as(uint8_t{});
+    case PlyType::Int16: return as(int16_t{});
+    case PlyType::UInt16: return as(uint16_t{});
+    case PlyType::Int32: return as(int32_t{});
+    case PlyType::UInt32: return as(uint32_t{});
+    case PlyType::Float32: if constexpr (std::is_floating_point_v<T>) return as(float{}); else return 0;
+    case PlyType::Float64: if constexpr (std::is_floating_point_v<T>) return as(double{}); else return 0;
     default: return 0;
   }
 }
 
-/// Integer variant (exact for 32-bit values).
+inline double ply_read_binary(const unsigned char* p, PlyType t, bool swap) {
+  return ply_read_binary_as<double>(p, t, swap);
+}
 inline long long ply_read_binary_int(const unsigned char* p, PlyType t, bool swap) {
-  unsigned char b[8];
-  const size_t n = ply_size(t);
-  if (swap)
-    for (size_t i = 0; i < n; ++i) b[i] = p[n - 1 - i];
-  else
-    std::memcpy(b, p, n);
-  switch (t) {
-    case PlyType::Int8: { int8_t v; std::memcpy(&v, b, 1); return v; }
-    case PlyType::UInt8: { uint8_t v; std::memcpy(&v, b, 1); return v; }
-    case PlyType::Int16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::UInt16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::Int32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::UInt32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-    default: return 0;
-  }
+  return ply_read_binary_as<long long>(p, t, swap);
 }
 
 /// Whitespace-separated tokens of ascii PLY data (line structure is not required), with line numbers.
@@ -145,8 +140,24 @@ class PlyAsciiTokens {
   long line_;
 };
 
-inline Status parse_ply_data(std::string_view data, const std::string& name, Mesh& out) {
-  // ---- header ----
+/// Where the mesh is in a PLY's elements: the vertex and face elements, x, y, z and the index list.
+struct PlyFields {
+  int vertex = -1, face = -1;
+  int x = -1, y = -1, z = -1, indices = -1;
+  /// The axis of property k of the vertex element (0, 1, 2), or -1.
+  int axis(int k) const { return k == x ? 0 : k == y ? 1 : k == z ? 2 : -1; }
+};
+
+/// A PLY's header: its format, its elements and where the data begins (byte offset, line).
+struct PlyHeader {
+  PlyFormat format = PlyFormat::Ascii;
+  std::vector<PlyElement> elements;
+  size_t data_start = 0;
+  long data_line = 0;
+};
+
+/// Reads the header of `data` (up to end_header).
+inline Status parse_ply_header(std::string_view data, const std::string& name, PlyHeader& h) {
   LineCursor cur(data);
   std::string_view line;
   {
@@ -156,9 +167,9 @@ inline Status parse_ply_data(std::string_view data, const std::string& name, Mes
     if (!got || !t.next(magic) || magic != "ply" || !t.at_end())
       return Status::error_at(name, 1, "not a PLY file (missing 'ply' magic)");
   }
-  PlyFormat format = PlyFormat::Ascii;
+  PlyFormat& format = h.format;
   bool have_format = false, have_end = false;
-  std::vector<PlyElement> elements;
+  std::vector<PlyElement>& elements = h.elements;
   while (cur.next(line)) {
     Tokens t(line);
     std::string_view key;
@@ -217,12 +228,16 @@ inline Status parse_ply_data(std::string_view data, const std::string& name, Mes
     if (e.count > 0 && e.props.empty())
       return Status::error_at(name, e.line, "element '" + e.name + "' has " + std::to_string(e.count) +
                                                 " items but no properties");
-  const size_t data_start = cur.offset();
-  const long data_line = cur.line() + 1;
+  h.data_start = cur.offset();
+  h.data_line = cur.line() + 1;
+  return Status::success();
 
-  // ---- locate vertex and face properties ----
-  int vi = -1, fi = -1;
-  int px = -1, py = -1, pz = -1, pf = -1;
+}
+
+/// Finds the vertex and face elements and their x, y, z and vertex_indices properties.
+inline Status locate_ply_fields(const PlyHeader& h, const std::string& name, PlyFields& f) {
+  const std::vector<PlyElement>& elements = h.elements;
+  int &vi = f.vertex, &fi = f.face, &px = f.x, &py = f.y, &pz = f.z, &pf = f.indices;
   for (size_t i = 0; i < elements.size(); ++i) {
     if (elements[i].name == "vertex" && vi < 0) vi = static_cast<int>(i);
     if (elements[i].name == "face" && fi < 0) fi = static_cast<int>(i);
@@ -247,36 +262,45 @@ inline Status parse_ply_data(std::string_view data, const std::string& name, Mes
     }
   }
   if (pf < 0) return Status::error(name + ": face element has no vertex_indices list");
-  const long long nv = elements[vi].count;
-  const long long nf = elements[fi].count;
+  return Status::success();
 
-  // ---- counts against the bytes left, before allocating ----
-  const size_t bytes_left = data.size() - data_start;
-  {
-    long double need = 0;
-    for (size_t i = 0; i < elements.size(); ++i) {
-      long double per = 0;
-      for (size_t k = 0; k < elements[i].props.size(); ++k) {
-        const PlyProperty& p = elements[i].props[k];
-        // The smallest possible item: one digit and a separator per ascii value, empty lists; a short
-        // malformed face then still gets its own message.
-        if (format == PlyFormat::Ascii) per += 2;
-        else per += p.is_list ? ply_size(p.count_type) : ply_size(p.type);
-      }
-      need += per * static_cast<long double>(elements[i].count);
+}
+
+/// Fails when the smallest data the header declares would not fit in the bytes after it (before
+/// anything is allocated from the declared counts).
+inline Status check_ply_counts(const PlyHeader& h, const PlyFields& f, size_t data_size, const std::string& name) {
+  const std::vector<PlyElement>& elements = h.elements;
+  const long long nv = elements[static_cast<size_t>(f.vertex)].count, nf = elements[static_cast<size_t>(f.face)].count;
+  const size_t bytes_left = data_size - h.data_start;
+  long double need = 0;
+  for (size_t i = 0; i < elements.size(); ++i) {
+    long double per = 0;
+    for (size_t k = 0; k < elements[i].props.size(); ++k) {
+      const PlyProperty& p = elements[i].props[k];
+      // The smallest possible item: one digit and a separator per ascii value, empty lists; a short
+      // malformed face then still gets its own message.
+      if (h.format == PlyFormat::Ascii) per += 2;
+      else per += p.is_list ? ply_size(p.count_type) : ply_size(p.type);
     }
-    if (format == PlyFormat::Ascii) need -= 1;
-    if (need > static_cast<long double>(bytes_left))
-      return Status::error(name + ": header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
-                           " faces but only " + std::to_string(bytes_left) + " bytes of data follow");
+    need += per * static_cast<long double>(elements[i].count);
   }
+  if (h.format == PlyFormat::Ascii) need -= 1;
+  if (need > static_cast<long double>(bytes_left))
+    return Status::error(name + ": header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                         " faces but only " + std::to_string(bytes_left) + " bytes of data follow");
   if (nv > std::numeric_limits<int>::max()) return Status::error(name + ": too many vertices (" + std::to_string(nv) + ")");
+  return Status::success();
+}
 
-  Eigen::MatrixXd V(nv, 3);
+/// The mesh being read: V sized from the header, faces added as their lists are read and checked.
+struct PlyMeshSink {
+  Eigen::MatrixXd V;
   PolygonFaces faces;  // grows with the data actually read, never from the declared count alone
   std::vector<long long> corners;
-
-  auto add_face = [&](auto&& where) -> Status {
+  /// Adds `corners` as a face, or fails through where(message) (which names the place).
+  template <class Where>
+  Status add_face(Where&& where) {
+    const long long nv = V.rows();
     if (corners.size() < 3)
       return where("face has " + std::to_string(corners.size()) + " corners, at least 3 needed");
     for (long long c : corners)
@@ -284,120 +308,134 @@ inline Status parse_ply_data(std::string_view data, const std::string& name, Mes
         return where("face index " + std::to_string(c) + " out of range (" + std::to_string(nv) + " vertices)");
     faces.add(corners);
     return Status::success();
-  };
+  }
+};
 
-  if (format == PlyFormat::Ascii) {
-    PlyAsciiTokens tk(data, data_start, data_line);
-    std::string_view tok;
-    for (size_t ei = 0; ei < elements.size(); ++ei) {
-      const PlyElement& e = elements[ei];
-      for (long long item = 0; item < e.count; ++item) {
-        for (size_t k = 0; k < e.props.size(); ++k) {
-          const PlyProperty& p = e.props[k];
-          auto where = [&](const std::string& what) { return Status::error_at(name, tk.line(), what); };
-          if (!tk.next(tok))
-            return Status::error_at(name, tk.line(),
-                                    "file ends in element '" + e.name + "' " + std::to_string(item) + " of " +
-                                        std::to_string(e.count));
-          if (p.is_list) {
-            long long n = 0;
-            if (!parse_long(tok, n) || n < 0) return where("malformed list count " + quote_token(tok));
-            if (static_cast<unsigned long long>(n) > tk.bytes_left())
-              return where("list declares " + std::to_string(n) + " entries but the file is shorter");
-            const bool is_faces = static_cast<int>(ei) == fi && static_cast<int>(k) == pf;
-            if (is_faces) corners.clear();
-            for (long long j = 0; j < n; ++j) {
-              if (!tk.next(tok)) return where("file ends inside a list");
-              if (is_faces) {
-                long long idx = 0;
-                if (!parse_long(tok, idx)) return where("malformed face index " + quote_token(tok));
-                corners.push_back(idx);
-              }
-            }
+/// Reads the data of an ascii PLY into `m`.
+inline Status read_ply_ascii(std::string_view data, const std::string& name, const PlyHeader& h, const PlyFields& f,
+                             PlyMeshSink& m) {
+  PlyAsciiTokens tk(data, h.data_start, h.data_line);
+  std::string_view tok;
+  for (size_t ei = 0; ei < h.elements.size(); ++ei) {
+    const PlyElement& e = h.elements[ei];
+    for (long long item = 0; item < e.count; ++item) {
+      for (size_t k = 0; k < e.props.size(); ++k) {
+        const PlyProperty& p = e.props[k];
+        auto where = [&](const std::string& what) { return Status::error_at(name, tk.line(), what); };
+        if (!tk.next(tok))
+          return Status::error_at(name, tk.line(),
+                                  "file ends in element '" + e.name + "' " + std::to_string(item) + " of " +
+                                      std::to_string(e.count));
+        if (p.is_list) {
+          long long n = 0;
+          if (!parse_long(tok, n) || n < 0) return where("malformed list count " + quote_token(tok));
+          if (static_cast<unsigned long long>(n) > tk.bytes_left())
+            return where("list declares " + std::to_string(n) + " entries but the file is shorter");
+          const bool is_faces = static_cast<int>(ei) == f.face && static_cast<int>(k) == f.indices;
+          if (is_faces) m.corners.clear();
+          for (long long j = 0; j < n; ++j) {
+            if (!tk.next(tok)) return where("file ends inside a list");
             if (is_faces) {
-              Status s = add_face(where);
-              if (!s) return s;
+              long long idx = 0;
+              if (!parse_long(tok, idx)) return where("malformed face index " + quote_token(tok));
+              m.corners.push_back(idx);
             }
-          } else if (static_cast<int>(ei) == vi && (static_cast<int>(k) == px || static_cast<int>(k) == py ||
-                                                    static_cast<int>(k) == pz)) {
-            double x = 0;
-            const NumberError err = parse_double(tok, x);
-            if (err == NumberError::NotFinite) return where("vertex coordinate " + quote_token(tok) + " is not finite");
-            if (err != NumberError::None) return where("malformed vertex coordinate " + quote_token(tok));
-            V(item, static_cast<int>(k) == px ? 0 : static_cast<int>(k) == py ? 1 : 2) = x;
           }
-          // other scalar properties: the token is skipped
+          if (is_faces) {
+            Status s = m.add_face(where);
+            if (!s) return s;
+          }
+        } else if (static_cast<int>(ei) == f.vertex && f.axis(static_cast<int>(k)) >= 0) {
+          double x = 0;
+          const NumberError err = parse_double(tok, x);
+          if (err == NumberError::NotFinite) return where("vertex coordinate " + quote_token(tok) + " is not finite");
+          if (err != NumberError::None) return where("malformed vertex coordinate " + quote_token(tok));
+          m.V(item, f.axis(static_cast<int>(k))) = x;
         }
+        // other scalar properties: the token is skipped
       }
     }
-  } else {
-    const bool swap = (format == PlyFormat::BinaryBE) == host_little_endian();
-    const unsigned char* base = reinterpret_cast<const unsigned char*>(data.data());
-    size_t pos = data_start;
-    const size_t end = data.size();
-    for (size_t ei = 0; ei < elements.size(); ++ei) {
-      const PlyElement& e = elements[ei];
-      for (long long item = 0; item < e.count; ++item) {
-        const size_t item_pos = pos;
-        auto where = [&](const std::string& what) {
-          return Status::error(name + ": element '" + e.name + "' " + std::to_string(item) + " (byte offset " +
-                               std::to_string(item_pos) + "): " + what);
-        };
-        for (size_t k = 0; k < e.props.size(); ++k) {
-          const PlyProperty& p = e.props[k];
-          if (p.is_list) {
-            const size_t cs = ply_size(p.count_type);
-            if (end - pos < cs) return where("file ends inside the element (truncated data)");
-            const long long n = ply_read_binary_int(base + pos, p.count_type, swap);
-            pos += cs;
-            if (n < 0) return where("negative list count");
-            const size_t es = ply_size(p.type);
-            if (static_cast<unsigned long long>(n) > (end - pos) / es)
-              return where("list of " + std::to_string(n) + " entries runs past the end of the file (truncated data)");
-            const bool is_faces = static_cast<int>(ei) == fi && static_cast<int>(k) == pf;
-            if (is_faces) {
-              corners.clear();
-              for (long long j = 0; j < n; ++j) corners.push_back(ply_read_binary_int(base + pos + j * es, p.type, swap));
-              Status s = add_face(where);
-              if (!s) return s;
-            }
-            pos += static_cast<size_t>(n) * es;
-          } else {
-            const size_t s = ply_size(p.type);
-            if (end - pos < s) return where("file ends inside the element (truncated data)");
-            if (static_cast<int>(ei) == vi &&
-                (static_cast<int>(k) == px || static_cast<int>(k) == py || static_cast<int>(k) == pz)) {
-              const double x = ply_read_binary(base + pos, p.type, swap);
-              if (!std::isfinite(x)) return where("vertex coordinate is not finite");
-              V(item, static_cast<int>(k) == px ? 0 : static_cast<int>(k) == py ? 1 : 2) = x;
-            }
-            pos += s;
+  }
+  return Status::success();
+}
+
+/// Reads the data of a binary PLY (either byte order) into `m`.
+inline Status read_ply_binary(std::string_view data, const std::string& name, const PlyHeader& h, const PlyFields& f,
+                              PlyMeshSink& m) {
+  const bool swap = (h.format == PlyFormat::BinaryBE) == host_little_endian();
+  const unsigned char* base = reinterpret_cast<const unsigned char*>(data.data());
+  size_t pos = h.data_start;
+  const size_t end = data.size();
+  for (size_t ei = 0; ei < h.elements.size(); ++ei) {
+    const PlyElement& e = h.elements[ei];
+    for (long long item = 0; item < e.count; ++item) {
+      const size_t item_pos = pos;
+      auto where = [&](const std::string& what) {
+        return Status::error(name + ": element '" + e.name + "' " + std::to_string(item) + " (byte offset " +
+                             std::to_string(item_pos) + "): " + what);
+      };
+      for (size_t k = 0; k < e.props.size(); ++k) {
+        const PlyProperty& p = e.props[k];
+        if (p.is_list) {
+          const size_t cs = ply_size(p.count_type);
+          if (end - pos < cs) return where("file ends inside the element (truncated data)");
+          const long long n = ply_read_binary_int(base + pos, p.count_type, swap);
+          pos += cs;
+          if (n < 0) return where("negative list count");
+          const size_t es = ply_size(p.type);
+          if (static_cast<unsigned long long>(n) > (end - pos) / es)
+            return where("list of " + std::to_string(n) + " entries runs past the end of the file (truncated data)");
+          const bool is_faces = static_cast<int>(ei) == f.face && static_cast<int>(k) == f.indices;
+          if (is_faces) {
+            m.corners.clear();
+            for (long long j = 0; j < n; ++j) m.corners.push_back(ply_read_binary_int(base + pos + j * es, p.type, swap));
+            Status s = m.add_face(where);
+            if (!s) return s;
           }
+          pos += static_cast<size_t>(n) * es;
+        } else {
+          const size_t s = ply_size(p.type);
+          if (end - pos < s) return where("file ends inside the element (truncated data)");
+          if (static_cast<int>(ei) == f.vertex && f.axis(static_cast<int>(k)) >= 0) {
+            const double x = ply_read_binary(base + pos, p.type, swap);
+            if (!std::isfinite(x)) return where("vertex coordinate is not finite");
+            m.V(item, f.axis(static_cast<int>(k))) = x;
+          }
+          pos += s;
         }
       }
     }
   }
+  return Status::success();
+}
 
-  return finish_mesh(name, std::move(V), faces, out);
+inline Status parse_ply_data(std::string_view data, const std::string& name, Mesh& out) {
+  PlyHeader h;
+  Status s = parse_ply_header(data, name, h);
+  if (!s) return s;
+  PlyFields f;
+  s = locate_ply_fields(h, name, f);
+  if (!s) return s;
+  s = check_ply_counts(h, f, data.size(), name);
+  if (!s) return s;
+  PlyMeshSink m;
+  m.V.resize(h.elements[static_cast<size_t>(f.vertex)].count, 3);
+  s = h.format == PlyFormat::Ascii ? read_ply_ascii(data, name, h, f, m) : read_ply_binary(data, name, h, f, m);
+  if (!s) return s;
+  return finish_mesh(name, std::move(m.V), m.faces, out);
 }
 
 }  // namespace io_detail
 
 /// Reads a PLY from a stream; `name` prefixes every message. On failure `out` is left unchanged.
 inline Status read_ply(std::istream& in, const std::string& name, Mesh& out) {
-  std::string data;
-  Status s = io_detail::read_stream_to_string(in, name, data);
-  if (!s) return s;
-  return io_detail::parse_ply_data(data, name, out);
+  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_ply_data(t, n, m); });
 }
 
 /// Reads a PLY file. On failure `out` is left unchanged and the message names the path and the line
 /// (ascii) or element and byte offset (binary).
 inline Status read_ply(const std::string& path, Mesh& out) {
-  io_detail::FileView file;  // mapped, not copied
-  Status s = file.open(path);
-  if (!s) return s;
-  return io_detail::parse_ply_data(file.view(), path, out);
+  return io_detail::parse_file(path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_ply_data(t, n, m); });
 }
 
 }  // namespace cagelab

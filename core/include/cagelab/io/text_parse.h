@@ -121,6 +121,24 @@ class FileView {
   std::string copy_;
 };
 
+/// The readers' two public forms: parse(text, name, out) on everything left in a stream (`name`
+/// prefixes every message), or on a whole file, mapped rather than copied. `parse` leaves `out`
+/// unchanged on failure.
+template <class Out, class Parse>
+Status parse_stream(std::istream& in, const std::string& name, Out& out, Parse&& parse) {
+  std::string text;
+  Status s = read_stream_to_string(in, name, text);
+  if (!s) return s;
+  return parse(std::string_view(text), name, out);
+}
+template <class Out, class Parse>
+Status parse_file(const std::string& path, Out& out, Parse&& parse) {
+  FileView file;
+  Status s = file.open(path);
+  if (!s) return s;
+  return parse(file.view(), path, out);
+}
+
 /// Iterates over the lines of a buffer. Line ends may be \n, \r\n or \r, mixed freely; the returned
 /// line excludes them. line() is the 1-based number of the line last returned.
 class LineCursor {
