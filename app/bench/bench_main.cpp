@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "app/bench/cage_bench.h"
+#include "app/bench/fit_bench.h"
 #include "app/bench/stream_bench.h"
 #include "app/cli/options.h"
 #include "app/state/coords_compute.h"
@@ -540,8 +541,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   app.add_option("--only", only,
                  "Run only these parts: binds (every type, and the cage check), grids (the grid types on the "
-                 "--grids), streaming (mesh and weights files, one-pose commands), cage (generation); default: all")
-      ->check(CLI::IsMember({"binds", "grids", "streaming", "cage"}));
+                 "--grids), streaming (mesh and weights files, one-pose commands), cage (generation), fit (posing by the character); default: all")
+      ->check(CLI::IsMember({"binds", "grids", "streaming", "cage", "fit"}));
   app.add_option("--grids", grids, "Grids of the grid types' section (default 32,64,128; 16,32 with --quick)")
       ->delimiter(',')
       ->check(CLI::Range(8, 256));
@@ -605,6 +606,8 @@ int main(int argc, char** argv) {
   if (part("streaming"))
     app::bench_streaming(blob_character(quick ? 20000 : 640000), quick ? cage160 : uv_cage(14, 30), nt, quick,
                          [](const auto& measure, double& a, double& b) { return in_fresh_process(measure, a, b); });
+  // Posing by the character: the fit error on the shared data, and a drag step in a 402-vertex cage.
+  if (part("fit")) app::bench_fit_pose(blob_character(quick ? 5000 : 20000), uv_cage(21, 20), nt, quick);
   // A 150-vertex cage of generated characters of 50k and 200k vertices (10k with --quick), last: it
   // resets the peak memory count to measure its own.
   if (part("cage")) app::bench_cage_generation(nt, quick);

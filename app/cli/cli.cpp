@@ -12,6 +12,7 @@ int run_cli(int argc, char** argv) {
   add_coords_command(cli, run);
   add_info_command(cli, run);
   add_weights_deform_commands(cli, run);
+  add_fit_pose_command(cli, run);
   add_viewer_commands(cli, run);
   add_snapshot_command(cli, run);
   add_export_frames_command(cli, run);

@@ -13,6 +13,7 @@ using CommandRunner = std::function<int()>;
 void add_coords_command(CLI::App& cli, CommandRunner& run);           // coords           (coords.cpp)
 void add_info_command(CLI::App& cli, CommandRunner& run);             // info             (info.cpp)
 void add_weights_deform_commands(CLI::App& cli, CommandRunner& run);  // weights, deform  (weights_deform.cpp)
+void add_fit_pose_command(CLI::App& cli, CommandRunner& run);         // fit-pose          (fit_pose.cpp)
 void add_viewer_commands(CLI::App& cli, CommandRunner& run);   // view, no subcommand (view.cpp)
 void add_snapshot_command(CLI::App& cli, CommandRunner& run);  // snapshot           (snapshot.cpp)
 void add_export_frames_command(CLI::App& cli, CommandRunner& run);  // export-frames     (export_frames.cpp)

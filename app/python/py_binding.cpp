@@ -2,6 +2,7 @@
 #include "app/python/py_common.h"
 #include "cagelab/bind.h"
 #include "cagelab/coord_types.h"
+#include "cagelab/fit_pose.h"
 #include "cagelab/read_binding.h"
 #include "cagelab/weights_io.h"
 
@@ -66,6 +67,44 @@ Binding bind_from_python(const py::object& character, const py::object& cage, co
 Eigen::MatrixXd pose_argument(const py::object& P, long cage_vertices) {
   const std::string shape = std::to_string(cage_vertices) + "×3 (one row per cage vertex)";
   return points_from_array(py::isinstance<Mesh>(P) ? py::object(P.attr("V")) : P, "P", cage_vertices, shape.c_str());
+}
+
+/// A 1-D array-like of integer indices (vertex numbers), as int64.
+std::vector<long> index_list(const py::object& obj, const char* name) {
+  const py::array a = py::array::ensure(obj);
+  if (!a || a.ndim() != 1 || (a.size() > 0 && a.dtype().kind() != 'i' && a.dtype().kind() != 'u'))
+    throw py::value_error(std::string(name) + " must be a 1-D sequence of integer indices");
+  const auto v = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<long> out;
+  for (py::ssize_t i = 0; i < v.size(); ++i) out.push_back(static_cast<long>(v.data()[i]));
+  return out;
+}
+
+/// Binding.fit_pose: the pins as fit_pose takes them, then the pose (Error for a refused input).
+py::array fit_pose_from_python(const Binding& b, const py::object& indices, const py::object& targets,
+                               const py::object& locks, const std::string& prior, double stiffness, int iterations) {
+  const std::vector<long> vertices = index_list(indices, "indices");
+  const std::string shape = std::to_string(vertices.size()) + "×3 (one row per index)";
+  const Eigen::MatrixXd T = points_from_array(targets, "targets", static_cast<long>(vertices.size()), shape.c_str());
+  std::vector<int> lock_list;
+  if (!locks.is_none())
+    for (long c : index_list(locks, "locks")) lock_list.push_back(static_cast<int>(c));
+  FitPoseOptions o;
+  if (prior == "arap") o.prior = PosePrior::Arap;
+  else if (prior == "laplacian") o.prior = PosePrior::Laplacian;
+  else throw py::value_error("prior must be 'arap' or 'laplacian', not '" + prior + "'");
+  o.stiffness = stiffness;
+  o.iterations = iterations;
+  std::vector<PosePin> pins;
+  for (size_t k = 0; k < vertices.size(); ++k) pins.push_back({vertices[k], T.row(static_cast<long>(k))});
+  Eigen::MatrixXd P;
+  Status s;
+  {
+    py::gil_scoped_release release;
+    s = fit_pose(b, pins, lock_list, o, P);
+  }
+  check(s);
+  return array_from(std::move(P));
 }
 
 py::dict param_dict(const CoordParam& p) {
@@ -169,6 +208,15 @@ numpy views of the binding's own matrices (Fortran order, no copy) that keep it 
 The deformed character, #V×3 float64, for the posed cage P: a #C×3 array (or a Mesh, its V) with the
 rest cage's faces. V' = W·P, plus Psi·(s ⊙ N') for Green (N' the posed unit face normals, s the face
 stretch). Same result as `cagelab deform`. ValueError when P is not #C×3 or not finite.)")
+      .def("fit_pose", &fit_pose_from_python, py::arg("indices"), py::arg("targets"), py::arg("locks") = py::none(),
+           py::arg("prior") = "arap", py::arg("stiffness") = FitPoseOptions{}.stiffness,
+           py::arg("iterations") = FitPoseOptions{}.iterations,
+           R"(fit_pose(indices, targets, locks=None, prior='arap', stiffness=0.001, iterations=200) -> ndarray
+
+The cage pose, #C×3 float64, that moves the character vertices `indices` (k integers, no repeats) to
+`targets` (k×3) while the cage stays as rigid as it can (prior 'arap'; 'laplacian' keeps it smooth);
+the cage vertices `locks` stay at rest. Same result as `cagelab fit-pose`. cagelab.Error for an index
+out of range or repeated; ValueError for arrays of the wrong shape or non-finite targets.)")
       .def(
           "save",
           [](const Binding& b, const std::filesystem::path& path, int threads) {
