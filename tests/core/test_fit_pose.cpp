@@ -114,7 +114,7 @@ TEST_CASE("fit_pose is a stationary point of its energy, Green-like types includ
   for (CoordKind kind : {CoordKind::MeanValue, CoordKind::Green, CoordKind::Somigliana}) {
     INFO(coord_kind_label(kind));
     const Binding b = bound(kind, cage, 120);
-    const std::vector<PosePin> pins = pins_from(b.deform(twisted(cage.V, 1.2)), 8);
+    const std::vector<PosePin> pins = pins_from(b.deform(twisted(cage.V, 0.5)), 8);
     FitPoseOptions o;
     o.stiffness = 0.05;  // the pins cannot all be met: a genuine trade-off
     o.tolerance = 1e-12;

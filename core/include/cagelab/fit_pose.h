@@ -12,26 +12,30 @@
 ///
 /// The pose P (#C×3) minimises
 ///
-///   E(P) = ½ Σ_k ‖V_k(P) − t_k‖²  +  μ · R(P),     μ = stiffness · #pins / Σ_ij w_ij,
+///   E(P) = ½ Σ_k ‖V_k(P) − t_k‖²  +  μ · R(P),     μ = stiffness · #pins,
 ///
-/// with V_k(P) the pinned character vertex under the binding (binding_layout.h) and R the prior:
+/// with V_k(P) the pinned character vertex under the binding (binding_layout.h) and R the prior, a
+/// mean over the cage's edges (each of weight w = 1 / #edges) so that the stiffness does not depend on
+/// the cage's resolution:
 /// - PosePrior::Arap (default): as-rigid-as-possible on the cage (Sorkine, Alexa: As-Rigid-As-Possible
-///   Surface Modeling, SGP 2007), R = ¼ Σ_i Σ_{j∈N(i)} w_ij ‖(p_i − p_j) − R_i (c_i − c_j)‖² over the
+///   Surface Modeling, SGP 2007), R = ¼ Σ_i Σ_{j∈N(i)} w ‖(p_i − p_j) − R_i (c_i − c_j)‖² over the
 ///   cage's edges, with one rotation R_i per cage vertex. Solved by local–global iterations: the
-///   rotations by a 3×3 SVD each, then one linear solve whose matrix depends only on the pins, the locks
-///   and μ, so it is factored once by setup(). Warm-started from the given pose.
-/// - PosePrior::Laplacian: R = ½ ‖L (P − C)‖² (L the weighted graph Laplacian of the cage, C the rest
-///   cage), one linear solve. Smooth, but a bent part shears.
+///   rotations (a 3×3 SVD each, then refined from the last iteration's), then one linear solve whose
+///   matrix depends only on the pins, the locks and μ, so it is factored once by setup(). Warm-started
+///   from the given pose.
+/// - PosePrior::Laplacian: R = ½ ‖L (P − C)‖² (L the graph Laplacian of the cage, C the rest cage),
+///   one linear solve. Smooth, but a bent part shears.
 /// Locked cage vertices are eliminated from the unknowns: they keep exactly the start pose's positions.
 ///
 /// Types whose deformation is linear in the cage (every type without face terms): V_k(P) = W_k · P,
 /// and each iteration is exact. Green-like types (green, qgc, somigliana: coord_types.h face_terms)
 /// also depend on the posed face normals and stretch (or, for Somigliana, on a fit of the whole pose):
-/// each iteration is then a Gauss–Newton step on the whole energy, with V_k linearised around the
-/// current pose, its Jacobian taken by central differences of the type's own coefficients
-/// (deformation_coefficients). The fixed point is the true stationary point of E; only the
-/// convergence rate depends on the differences. Those steps solve a 3·#free × 3·#free system per
-/// iteration, so they cost more than the linear types' back-substitutions.
+/// each iteration is then a Gauss–Newton step on the whole energy at the iteration's rotations, V_k
+/// linearised around the current pose with its Jacobian taken by central differences of the type's
+/// own coefficients (deformation_coefficients), damped (Levenberg–Marquardt) until the energy
+/// decreases. Nothing is approximated at the solution, a stationary point of E, as long as no cage
+/// face collapses on the way (a face normal is not differentiable there). Those steps solve a
+/// 3·#free × 3·#free dense system, so they cost more than the linear types' back-substitutions.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -67,7 +71,8 @@ struct FitPoseOptions {
   bool rigid_start = true;
 
   /// For a drag (one solve per mouse move, warm-started from the last pose): a few iterations per
-  /// step, which converge over the steps of the drag.
+  /// step; the pose keeps converging over the steps of the drag, and one solve with the default
+  /// options when the mouse is released finishes it.
   static FitPoseOptions drag() {
     FitPoseOptions o;
     o.iterations = 8;
@@ -306,7 +311,7 @@ inline Eigen::MatrixXd FitPoseSolver::prior_rhs(const Eigen::MatrixXd& P, Rotati
     S[static_cast<size_t>(e.i)] += cp;
     S[static_cast<size_t>(e.j)] += cp;
   }
-  const bool warm = static_cast<long>(R.size()) == nc_;
+  const bool warm = linear_ && static_cast<long>(R.size()) == nc_;
   R.resize(static_cast<size_t>(nc_));
   for (long i = 0; i < nc_; ++i) {
     const size_t k = static_cast<size_t>(i);
@@ -359,20 +364,40 @@ inline void FitPoseSolver::gauss_newton_step(const Eigen::MatrixXd& targets, Eig
       for (int e = 0; e < 3; ++e) J.block(e * np, d * nf + a, np, 1) = col.col(e);
     }
   }
-  const Eigen::MatrixXd G = Q_ * P - prior_rhs(P, R);  // prior gradient / μ
+  const Eigen::MatrixXd b = prior_rhs(P, R);
+  const Eigen::MatrixXd G = Q_ * P - b;  // prior gradient / μ
   Eigen::MatrixXd H = J.transpose() * J;
-  Eigen::VectorXd g(3 * nf);
   Eigen::VectorXd rv(3 * np);
   for (int e = 0; e < 3; ++e) rv.segment(e * np, np) = r.col(e);
-  g = J.transpose() * rv;
+  Eigen::VectorXd g = J.transpose() * rv;
   for (int d = 0; d < 3; ++d)
     for (long a = 0; a < nf; ++a) {
       g(d * nf + a) += mu_ * G(free_[static_cast<size_t>(a)], d);
-      for (long b = 0; b < nf; ++b) H(d * nf + a, d * nf + b) += mu_ * Q_(free_[static_cast<size_t>(a)], free_[static_cast<size_t>(b)]);
+      for (long c = 0; c < nf; ++c)
+        H(d * nf + a, d * nf + c) += mu_ * Q_(free_[static_cast<size_t>(a)], free_[static_cast<size_t>(c)]);
     }
-  const Eigen::VectorXd step = H.ldlt().solve(-g);
-  for (int d = 0; d < 3; ++d)
-    for (long a = 0; a < nf; ++a) P(free_[static_cast<size_t>(a)], d) += step(d * nf + a);
+  // E at these rotations (the prior is then quadratic). Where the face terms bend a lot the plain step
+  // may not lower it: the step is then damped towards the gradient's (Levenberg–Marquardt) until it does.
+  const auto surrogate = [&](const Eigen::MatrixXd& X) {
+    return 0.5 * (A_ * coefficients(X) - targets).squaredNorm() +
+           mu_ * (0.5 * (X.transpose() * Q_ * X).trace() - (X.transpose() * b).trace());
+  };
+  const double e0 = surrogate(P), scale = H.trace() / static_cast<double>(H.rows());
+  Eigen::MatrixXd X = P;
+  for (double damping = 0; damping < 1e7; damping = damping == 0 ? 1e-6 : damping * 10) {
+    Eigen::MatrixXd Hd = H;
+    Hd.diagonal().array() += damping * scale;
+    const Eigen::VectorXd step = Hd.ldlt().solve(-g);
+    for (int d = 0; d < 3; ++d)
+      for (long a = 0; a < nf; ++a) {
+        const int c = free_[static_cast<size_t>(a)];
+        X(c, d) = P(c, d) + step(d * nf + a);
+      }
+    if (surrogate(X) < e0) {
+      P = X;
+      return;
+    }
+  }
 }
 
 inline Status FitPoseSolver::solve(const Eigen::MatrixXd& targets, const Eigen::MatrixXd& C_start,
