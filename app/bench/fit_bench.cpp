@@ -1,5 +1,7 @@
 #include "app/bench/fit_bench.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +19,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+/// This thread's CPU time in ms: unlike the wall clock, it does not count waiting for a core.
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 /// `n` distinct vertices of `truth` at their positions there, drawn with `seed`.
 std::vector<PosePin> random_pins(const Eigen::MatrixXd& truth, int n, unsigned seed) {
@@ -106,21 +115,25 @@ void bench_fit_pose(const Mesh& character, const Mesh& cage, int threads, bool q
   const double setup_ms = ms_since(t0);
   const double step = 0.004 * bbox_diagonal(cage.V);
   Eigen::MatrixXd P = cage.V;
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   int iterations = 0;
   const int steps = quick ? 30 : 100;
   for (int s = 0; s < steps; ++s) {
     T.row(0) += Eigen::RowVector3d(step, 0.5 * step, 0);
     const auto t1 = Clock::now();
+    const double c1 = thread_cpu_ms();
     if (!solver.solve(T, P, P)) return;
+    cpu.push_back(thread_cpu_ms() - c1);
     ms.push_back(ms_since(t1));
     iterations += solver.last_iterations();
   }
   std::sort(ms.begin(), ms.end());
-  std::printf("  drag step, %ld-vertex cage, %ld vertices, 30 pins: median %.2f ms, slowest %.2f ms (%.1f "
-              "iterations per step; target: at most 10 ms); new pin set (factor) %.1f ms\n",
-              cage.vertex_count(), character.vertex_count(), ms[ms.size() / 2], ms.back(),
-              static_cast<double>(iterations) / steps, setup_ms);
+  std::sort(cpu.begin(), cpu.end());
+  std::printf("  drag step, %ld-vertex cage, %ld vertices, 30 pins: median %.2f ms, slowest %.2f ms (thread CPU "
+              "time: median %.2f, slowest %.2f ms; %.1f iterations per step; target: at most 10 ms); new pin set "
+              "(factor) %.1f ms\n",
+              cage.vertex_count(), character.vertex_count(), ms[ms.size() / 2], ms.back(), cpu[cpu.size() / 2],
+              cpu.back(), static_cast<double>(iterations) / steps, setup_ms);
 }
 
 }  // namespace cagelab::app

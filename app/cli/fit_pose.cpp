@@ -60,7 +60,7 @@ void add_fit_pose_command(CLI::App& cli, CommandRunner& run) {
       ->required();
   add_bind_options(c, fa->bind);
   c->add_option("--lock", fa->locks, "Cage vertices that stay put (0-based, comma-separated)")->delimiter(',');
-  c->add_option("--prior", fa->prior, "arap (as rigid as possible, default) or laplacian")
+  c->add_option("--pose-prior", fa->prior, "arap (as rigid as possible, default) or laplacian")
       ->check(CLI::IsMember({"arap", "laplacian"}));
   c->add_option("--stiffness", fa->options.stiffness, "Weight of the prior against the pins (default 0.001)")
       ->check(CLI::PositiveNumber);

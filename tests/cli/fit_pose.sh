@@ -17,7 +17,7 @@ awk '/^v / { printf "v %.17g %.17g %.17g\n", $2 + 0.25, $3 - 0.1, $4 + 0.4; next
   "$data/compare/cage.obj" > "$tmp/moved.obj"
 "$exe" deform "${scene[@]}" --pose "$tmp/moved.obj" -o "$tmp/truth.obj" 2> "$tmp/err" || { cat "$tmp/err"; exit 1; }
 # Pins: every seventh character vertex at its true position, with a comment and a blank line.
-awk 'BEGIN { print "# vertex x y z" } /^v / { if (n % 7 == 0) print n, $2, $3, $4; n++ } END { print "" }' \
+awk 'BEGIN { print "# vertex x y z" } /^v / { if (n % 7 == 0) print n + 0, $2, $3, $4; n++ } END { print "" }' \
   "$tmp/truth.obj" > "$tmp/pins.txt"
 
 "$exe" fit-pose "${scene[@]}" --targets "$tmp/pins.txt" -o "$tmp/fitted.obj" 2> "$tmp/err" ||
