@@ -71,18 +71,20 @@ void fit_error_rows(const std::string& name, const std::string& dir, const std::
     double mean = 0;
     for (double e : err) mean += e / static_cast<double>(err.size());
     std::sort(ms.begin(), ms.end());
-    std::printf("  %-10s %4ld cage vertices  %-9s mean error %.3f%% of the diagonal (worst draw %.3f%%)  solve %.1f ms\n",
-                name.c_str(), cage.vertex_count(), prior == PosePrior::Arap ? "arap" : "laplacian", mean,
-                *std::max_element(err.begin(), err.end()), ms[ms.size() / 2]);
+    std::printf(
+        "  %-10s %4ld cage vertices  %-9s mean error %.3f%% of the diagonal (worst draw %.3f%%)  solve %.1f ms\n",
+        name.c_str(), cage.vertex_count(), prior == PosePrior::Arap ? "arap" : "laplacian", mean,
+        *std::max_element(err.begin(), err.end()), ms[ms.size() / 2]);
   }
 }
 
 }  // namespace
 
 void bench_fit_pose(const Mesh& character, const Mesh& cage, int threads, bool quick) {
-  std::printf("\nfit-pose: 30 random character vertices at their positions under a published cage pose (mean "
-              "value coordinates), the whole truth's mean vertex error over %d draws (target: at most 1%%)\n",
-              quick ? 2 : 8);
+  std::printf(
+      "\nfit-pose: 30 random character vertices at their positions under a published cage pose (mean "
+      "value coordinates), the whole truth's mean vertex error over %d draws (target: at most 1%%)\n",
+      quick ? 2 : 8);
   const std::string data = std::string(CAGELAB_ASSETS_DIR) + "/../../shared/data/";
   if (!std::filesystem::is_directory(data)) {
     std::printf("  (../shared/data not found: skipped)\n");
@@ -129,11 +131,12 @@ void bench_fit_pose(const Mesh& character, const Mesh& cage, int threads, bool q
   }
   std::sort(ms.begin(), ms.end());
   std::sort(cpu.begin(), cpu.end());
-  std::printf("  drag step, %ld-vertex cage, %ld vertices, 30 pins: median %.2f ms, slowest %.2f ms (thread CPU "
-              "time: median %.2f, slowest %.2f ms; %.1f iterations per step; target: at most 10 ms); new pin set "
-              "(factor) %.1f ms\n",
-              cage.vertex_count(), character.vertex_count(), ms[ms.size() / 2], ms.back(), cpu[cpu.size() / 2],
-              cpu.back(), static_cast<double>(iterations) / steps, setup_ms);
+  std::printf(
+      "  drag step, %ld-vertex cage, %ld vertices, 30 pins: median %.2f ms, slowest %.2f ms (thread CPU "
+      "time: median %.2f, slowest %.2f ms; %.1f iterations per step; target: at most 10 ms); new pin set "
+      "(factor) %.1f ms\n",
+      cage.vertex_count(), character.vertex_count(), ms[ms.size() / 2], ms.back(), cpu[cpu.size() / 2], cpu.back(),
+      static_cast<double>(iterations) / steps, setup_ms);
 }
 
 }  // namespace cagelab::app

@@ -1,10 +1,11 @@
 // `cagelab fit-pose`: the cage pose that moves pinned character vertices to targets (fit_pose.h).
+#include "cagelab/fit_pose.h"
+
 #include <memory>
 
 #include "app/cli/cli.h"
 #include "app/cli/options.h"
 #include "app/cli/output.h"
-#include "cagelab/fit_pose.h"
 #include "cagelab/io/read_pose_pins.h"
 #include "cagelab/io/write_mesh.h"
 
@@ -33,7 +34,8 @@ int run_fit_pose(const FitPoseArgs& a) {
   for (size_t k = 0; k < a.locks.size(); ++k)
     if (a.locks[k] < 0 || a.locks[k] >= cage.vertex_count())
       return fail(Status::error("--lock: cage vertex " + std::to_string(a.locks[k]) + " out of range (" +
-                                std::to_string(cage.vertex_count()) + " cage vertices in " + a.scene.cage_name() + ")"));
+                                std::to_string(cage.vertex_count()) + " cage vertices in " + a.scene.cage_name() +
+                                ")"));
   FitPoseOptions options = a.options;
   options.prior = a.prior == "laplacian" ? PosePrior::Laplacian : PosePrior::Arap;
   Binding b;

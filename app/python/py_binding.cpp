@@ -90,9 +90,12 @@ py::array fit_pose_from_python(const Binding& b, const py::object& indices, cons
   if (!locks.is_none())
     for (long c : index_list(locks, "locks")) lock_list.push_back(static_cast<int>(c));
   FitPoseOptions o;
-  if (prior == "arap") o.prior = PosePrior::Arap;
-  else if (prior == "laplacian") o.prior = PosePrior::Laplacian;
-  else throw py::value_error("prior must be 'arap' or 'laplacian', not '" + prior + "'");
+  if (prior == "arap")
+    o.prior = PosePrior::Arap;
+  else if (prior == "laplacian")
+    o.prior = PosePrior::Laplacian;
+  else
+    throw py::value_error("prior must be 'arap' or 'laplacian', not '" + prior + "'");
   o.stiffness = stiffness;
   o.iterations = iterations;
   std::vector<PosePin> pins;

@@ -1,10 +1,9 @@
 // fit_pose / FitPoseSolver (fit_pose.h) and the pins file reader (io/read_pose_pins.h).
-#include "cagelab/fit_pose.h"
-
 #include <catch2/catch.hpp>
 #include <random>
 
 #include "cagelab/bind.h"
+#include "cagelab/fit_pose.h"
 #include "cagelab/io/read_pose_pins.h"
 #include "core/cage_fixtures.h"
 
@@ -41,7 +40,8 @@ std::vector<PosePin> pins_from(const Eigen::MatrixXd& truth, long n, unsigned se
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<long>(i);
   std::shuffle(order.begin(), order.end(), std::mt19937(seed));
   std::vector<PosePin> pins;
-  for (long k = 0; k < n; ++k) pins.push_back({order[static_cast<size_t>(k)], truth.row(order[static_cast<size_t>(k)])});
+  for (long k = 0; k < n; ++k)
+    pins.push_back({order[static_cast<size_t>(k)], truth.row(order[static_cast<size_t>(k)])});
   return pins;
 }
 
@@ -68,7 +68,8 @@ TEST_CASE("fit_pose recovers a rigid motion of the cage exactly", "[deform]") {
   for (CoordKind kind : {CoordKind::MeanValue, CoordKind::Green}) {
     INFO(coord_kind_label(kind));
     const Binding b = bound(kind, cage, 200);
-    const Eigen::MatrixXd P = (cage.V * rotation(1.1, {1, 2, 0.5}).transpose()).rowwise() + Eigen::RowVector3d(0.3, -0.2, 0.7);
+    const Eigen::MatrixXd P =
+        (cage.V * rotation(1.1, {1, 2, 0.5}).transpose()).rowwise() + Eigen::RowVector3d(0.3, -0.2, 0.7);
     const std::vector<PosePin> pins = pins_from(b.deform(P), 6);
     Eigen::MatrixXd fitted;
     REQUIRE(fit_pose(b, pins, {}, FitPoseOptions{}, fitted));
@@ -205,7 +206,7 @@ TEST_CASE("fit_pose refuses bad pins and locks, leaving the output untouched", "
   FitPoseSolver solver;
   REQUIRE(solver.setup(b, {1, 2}, {}));
   Eigen::MatrixXd out = untouched;
-  CHECK(!solver.solve(Eigen::MatrixXd::Zero(3, 3), cage.V, out));  // 3 targets for 2 pins
+  CHECK(!solver.solve(Eigen::MatrixXd::Zero(3, 3), cage.V, out));     // 3 targets for 2 pins
   CHECK(!solver.solve(Eigen::MatrixXd::Zero(2, 3), untouched, out));  // start pose of the wrong shape
   CHECK(out == untouched);
 }

@@ -134,11 +134,11 @@ class FitPoseSolver {
   bool linear_ = true;
   std::vector<long> pins_;
   std::vector<int> locks_;
-  std::vector<int> free_;            // the unlocked cage vertices, increasing
-  std::vector<int> locked_;          // the locked ones, increasing
-  std::vector<Edge> edges_;          // the cage's undirected edges
-  Eigen::MatrixXd A_;                // #pins × (Kw + Kp): the pins' rows of [W Psi]
-  Eigen::MatrixXd Q_;                // #C×#C prior matrix: the prior's gradient is μ (Q P − prior_rhs(P))
+  std::vector<int> free_;    // the unlocked cage vertices, increasing
+  std::vector<int> locked_;  // the locked ones, increasing
+  std::vector<Edge> edges_;  // the cage's undirected edges
+  Eigen::MatrixXd A_;        // #pins × (Kw + Kp): the pins' rows of [W Psi]
+  Eigen::MatrixXd Q_;        // #C×#C prior matrix: the prior's gradient is μ (Q P − prior_rhs(P))
   double mu_ = 0;
   double diagonal_ = 1;              // rest cage bounding-box diagonal
   Eigen::LLT<Eigen::MatrixXd> llt_;  // linear types: (AᵀA + μQ) restricted to the free vertices
@@ -175,8 +175,9 @@ inline Eigen::Matrix3d improve_rotation(const Eigen::Matrix3d& S, const Eigen::M
   Eigen::Quaterniond q(R0);
   for (int it = 0; it < steps; ++it) {
     const Eigen::Matrix3d R = q.toRotationMatrix();
-    const Eigen::Vector3d omega = (R.col(0).cross(A.col(0)) + R.col(1).cross(A.col(1)) + R.col(2).cross(A.col(2))) /
-                                  (std::abs(R.col(0).dot(A.col(0)) + R.col(1).dot(A.col(1)) + R.col(2).dot(A.col(2))) + 1e-300);
+    const Eigen::Vector3d omega =
+        (R.col(0).cross(A.col(0)) + R.col(1).cross(A.col(1)) + R.col(2).cross(A.col(2))) /
+        (std::abs(R.col(0).dot(A.col(0)) + R.col(1).dot(A.col(1)) + R.col(2).dot(A.col(2))) + 1e-300);
     const double w = omega.norm();
     if (!(w > 1e-12)) break;
     q = Eigen::Quaterniond(Eigen::AngleAxisd(w, omega / w)) * q;
@@ -197,8 +198,8 @@ inline void best_rigid_motion(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y
 
 }  // namespace fit_pose_detail
 
-inline Status FitPoseSolver::setup(const Binding& binding, const std::vector<long>& pins,
-                                   const std::vector<int>& locks, const FitPoseOptions& options) {
+inline Status FitPoseSolver::setup(const Binding& binding, const std::vector<long>& pins, const std::vector<int>& locks,
+                                   const FitPoseOptions& options) {
   *this = FitPoseSolver();
   const long nv = binding.vertex_count(), nc = binding.cage_vertex_count();
   if (binding.kind() == CoordKind::None || nv == 0 || nc == 0) return Status::error("fit-pose: the binding is empty");
@@ -210,8 +211,8 @@ inline Status FitPoseSolver::setup(const Binding& binding, const std::vector<lon
   for (size_t k = 0; k < pins.size(); ++k) {
     const long v = pins[k];
     if (v < 0 || v >= nv)
-      return Status::error("fit-pose: pin " + std::to_string(k) + ": vertex " + std::to_string(v) +
-                           " out of range (" + std::to_string(nv) + " vertices)");
+      return Status::error("fit-pose: pin " + std::to_string(k) + ": vertex " + std::to_string(v) + " out of range (" +
+                           std::to_string(nv) + " vertices)");
     if (seen[static_cast<size_t>(v)])
       return Status::error("fit-pose: pin " + std::to_string(k) + ": vertex " + std::to_string(v) + " pinned twice");
     seen[static_cast<size_t>(v)] = 1;
@@ -269,8 +270,9 @@ inline Status FitPoseSolver::setup(const Binding& binding, const std::vector<lon
     L(ed.i, ed.j) -= w;
     L(ed.j, ed.i) -= w;
   }
-  s.Q_ = options.prior == PosePrior::Laplacian ? Eigen::MatrixXd(L.transpose() * L / (L.transpose() * L).trace() * L.trace())
-                                               : L;
+  s.Q_ = options.prior == PosePrior::Laplacian
+             ? Eigen::MatrixXd(L.transpose() * L / (L.transpose() * L).trace() * L.trace())
+             : L;
   s.mu_ = options.stiffness * static_cast<double>(np);
 
   if (s.linear_ && !s.free_.empty()) {
@@ -280,7 +282,8 @@ inline Status FitPoseSolver::setup(const Binding& binding, const std::vector<lon
     s.M_fl_.resize(nf, nl);
     for (long a = 0; a < nf; ++a) {
       for (long b = 0; b < nf; ++b) Mff(a, b) = M(s.free_[static_cast<size_t>(a)], s.free_[static_cast<size_t>(b)]);
-      for (long l = 0; l < nl; ++l) s.M_fl_(a, l) = M(s.free_[static_cast<size_t>(a)], s.locked_[static_cast<size_t>(l)]);
+      for (long l = 0; l < nl; ++l)
+        s.M_fl_(a, l) = M(s.free_[static_cast<size_t>(a)], s.locked_[static_cast<size_t>(l)]);
     }
     s.llt_.compute(Mff);
     if (s.llt_.info() != Eigen::Success)
@@ -342,8 +345,7 @@ inline double FitPoseSolver::energy(const Eigen::MatrixXd& targets, const Eigen:
   return 0.5 * (pinned_positions(P) - targets).squaredNorm() + mu_ * r;
 }
 
-inline void FitPoseSolver::gauss_newton_step(const Eigen::MatrixXd& targets, Eigen::MatrixXd& P,
-                                             Rotations& R) const {
+inline void FitPoseSolver::gauss_newton_step(const Eigen::MatrixXd& targets, Eigen::MatrixXd& P, Rotations& R) const {
   const long nf = static_cast<long>(free_.size()), np = pin_count();
   const Eigen::MatrixXd coef = coefficients(P);
   const Eigen::MatrixXd r = A_ * coef - targets;  // #pins×3

@@ -44,22 +44,23 @@ inline Status parse_pose_pins(std::string_view text, const std::string& name, lo
     if (!parse_long(t, index))
       return Status::error_at(name, ln, "expected a vertex index and x y z, got " + quote_token(t));
     if (index < 0 || index >= vertex_count)
-      return Status::error_at(name, ln, "vertex index " + std::to_string(index) + " out of range (" +
-                                            std::to_string(vertex_count) + " vertices)");
+      return Status::error_at(
+          name, ln,
+          "vertex index " + std::to_string(index) + " out of range (" + std::to_string(vertex_count) + " vertices)");
     PosePin p;
     p.vertex = static_cast<long>(index);
     for (int d = 0; d < 3; ++d) {
-      if (!tok.next(t))
-        return Status::error_at(name, ln, "expected x y z after vertex index " + std::to_string(index));
+      if (!tok.next(t)) return Status::error_at(name, ln, "expected x y z after vertex index " + std::to_string(index));
       const NumberError e = parse_double(t, p.target[d]);
-      if (e == NumberError::NotFinite) return Status::error_at(name, ln, "coordinate " + quote_token(t) + " is not finite");
+      if (e == NumberError::NotFinite)
+        return Status::error_at(name, ln, "coordinate " + quote_token(t) + " is not finite");
       if (e != NumberError::None) return Status::error_at(name, ln, "bad coordinate " + quote_token(t));
     }
     if (!tok.at_end()) return Status::error_at(name, ln, "unexpected " + quote_token(tok.rest()) + " after x y z");
     long& first = first_line[static_cast<size_t>(index)];
     if (first)
-      return Status::error_at(name, ln, "vertex " + std::to_string(index) + " pinned twice (first on line " +
-                                            std::to_string(first) + ")");
+      return Status::error_at(
+          name, ln, "vertex " + std::to_string(index) + " pinned twice (first on line " + std::to_string(first) + ")");
     first = ln;
     pins.push_back(p);
   }
