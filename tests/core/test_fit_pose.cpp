@@ -4,8 +4,10 @@
 
 #include "cagelab/bind.h"
 #include "cagelab/fit_pose.h"
+#include "cagelab/io/read_mesh.h"
 #include "cagelab/io/read_pose_pins.h"
 #include "core/cage_fixtures.h"
+#include "test_util.h"
 
 using namespace cagelab;
 using cagelab_test::max_row_distance;
@@ -237,4 +239,43 @@ TEST_CASE("read_pose_pins: lines, comments, and clear errors", "[io]") {
   refused("one 0 0 0\n", "t.txt:1: expected a vertex index and x y z, got 'one'");
   refused("1.5 0 0 0\n", "t.txt:1: expected a vertex index and x y z, got '1.5'");
   refused("1 0 x 0\n", "t.txt:1: bad coordinate 'x'");
+}
+
+namespace {
+
+/// The mean over `draws` draws of 30 random pins of the whole character's mean vertex error (fraction
+/// of its diagonal) when fitting the published pose of a shared character, or -1 when it is absent.
+double shared_fit_error(const std::string& dir, const std::string& mesh, const std::string& cage_file,
+                        const std::string& pose_file, int draws) {
+  Mesh character, cage, pose;
+  if (!cagelab_test::have_shared_data()) return -1;
+  REQUIRE(read_mesh(cagelab_test::shared_data(dir + mesh), character));
+  REQUIRE(read_mesh(cagelab_test::shared_data(dir + cage_file), cage));
+  REQUIRE(read_mesh(cagelab_test::shared_data(dir + pose_file), pose));
+  Binding b;
+  REQUIRE(bind(character, cage, CoordKind::MeanValue, b));
+  const Eigen::MatrixXd truth = b.deform(pose.V);
+  double sum = 0;
+  for (int d = 0; d < draws; ++d) {
+    Eigen::MatrixXd P;
+    REQUIRE(fit_pose(b, pins_from(truth, 30, static_cast<unsigned>(d)), {}, FitPoseOptions{}, P));
+    sum += mean_error(b, P, truth) / bbox_diagonal(character.V);
+  }
+  return sum / draws;
+}
+
+}  // namespace
+
+TEST_CASE("fit_pose: 30 pins give back the published pose of the spiky box and the head", "[deform]") {
+  const double box =
+      shared_fit_error("spikybox/", "SpikyBox.obj", "SpikyBox_Cage.obj", "SpikyBox_Cage_Deformed.obj", 2);
+  if (box < 0) CAGELAB_SKIP("no shared data (" << cagelab_test::shared_data() << ")");
+  CHECK(box < 0.01);
+  CHECK(shared_fit_error("manhead/", "ManHead.obj", "ManHead_Cage.obj", "ManHead_Cage_Deformed.obj", 2) < 0.01);
+}
+
+TEST_CASE("fit_pose: 30 pins give back the published pose of the ogre", "[deform][heavy]") {
+  const double e = shared_fit_error("ogre/", "Ogre.obj", "Ogre_Cage.obj", "Ogre_Cage_Deformed.obj", 8);
+  if (e < 0) CAGELAB_SKIP("no shared data (" << cagelab_test::shared_data() << ")");
+  CHECK(e < 0.01);
 }
