@@ -80,3 +80,40 @@ TEST_CASE("bbw: the solved grid interpolates to the same weights; threads do not
 TEST_CASE("bbw: unconverged, too thin, cancelled and bad input say so", "[coords]") {
   cagelab_test::check_grid_kernel_messages(bbw_kernel, "bounded biharmonic weights");
 }
+
+TEST_CASE("bbw: from the coarser grid's solution, bounded and a partition of unity", "[coords]") {
+  // Grid 32 starts from the solution on grid 16.
+  const Mesh cage = cagelab_test::box();
+  const Eigen::MatrixXd V = cagelab_test::points_inside(cage, 100, 4);
+  Eigen::MatrixXd W;
+  const Status s = cagelab::bounded_biharmonic_weights(V, cage, 32, W, {}, 2);
+  REQUIRE(s.ok);
+  CHECK(s.warnings.empty());
+  CHECK((W.rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-6);
+  CHECK(W.minCoeff() >= 0.0);
+  CHECK(W.maxCoeff() <= 1.0);
+  // More local than harmonic coordinates, as on the grids solved from the harmonic start.
+  Eigen::MatrixXd Wh;
+  REQUIRE(cagelab::harmonic_coordinates(V, cage, 32, Wh, {}, 2).ok);
+  CHECK(cagelab::support_share(W) < cagelab::support_share(Wh));
+}
+
+TEST_CASE("bbw: the default stopping test is close to a tightly converged solve", "[coords][heavy]") {
+  for (const auto& cc : {cagelab_test::CageCase{"box", cagelab_test::box()},
+                         cagelab_test::CageCase{"bumpy sphere", cagelab_test::bumpy_sphere(1)}}) {
+    CAPTURE(cc.name);
+    const Eigen::MatrixXd V = cagelab_test::points_inside(cc.cage, 300, 6);
+    Eigen::MatrixXd W, Wt;
+    REQUIRE(cagelab::bounded_biharmonic_weights(V, cc.cage, 32, W, {}, 2).ok);
+    cagelab::GridSolverSettings tight;
+    tight.tolerance = 1e-7;
+    tight.max_iterations = 20000;
+    const Status st = cagelab::bounded_biharmonic_weights(V, cc.cage, 32, Wt, {}, 2, tight);
+    REQUIRE(st.ok);
+    REQUIRE(st.warnings.empty());
+    const Eigen::MatrixXd D = W - Wt;
+    INFO("max " << D.cwiseAbs().maxCoeff() << ", rms " << std::sqrt(D.squaredNorm() / double(D.size())));
+    CHECK(D.cwiseAbs().maxCoeff() < 0.01);
+    CHECK(std::sqrt(D.squaredNorm() / double(D.size())) < 1e-3);
+  }
+}
