@@ -21,15 +21,11 @@
 /// The x-update is one step of block conjugate gradients (an inexact ADMM: the warm start from the
 /// previous x makes one step enough), preconditioned by two V-cycles of one multigrid hierarchy of
 /// A + √ρ I (A: the 7-point Laplacian of the unknowns), built once and shared by all handles and
-/// threads; (A + √ρ I)² is spectrally close to LᵀL + ρI. ρ follows the lowest eigenvalue of A (a
-/// Lanczos estimate): the thinner the domain in cells, the larger. Coarse to fine: on a grid of at
-/// least 2·kBbwCoarsestGrid cells the start is the solution on the grid of half the cells
-/// (interpolated, feasible), with the duals estimated from its gradient; the coarsest grid starts from
-/// the harmonic solution (feasible). The supports' shapes, which the ADMM is slow to find, are then
-/// found where an iteration costs an eighth, and the finest grid needs no harmonic solve. The result is z: every node's
-/// weights are exactly on the simplex, so W ≥ 0, W ≤ 1 and rows sum to 1 after the trilinear interpolation (which is
-/// then normalised). Cost: a harmonic solve on the coarsest grid, then per ADMM iteration and handle block two V-cycles
-/// and one product with LᵀL (the step keeps (LᵀL + ρI) x up to date), and a simplex projection per node (tens of
+/// threads; (A + √ρ I)² is spectrally close to LᵀL + ρI. The start is
+/// the harmonic solution (feasible). The result is z: every node's weights are exactly on the simplex,
+/// so W ≥ 0, W ≤ 1 and rows sum to 1 after the trilinear interpolation (which is then normalised).
+/// Cost: a harmonic solve, then per ADMM iteration and handle block two V-cycles and one product with
+/// LᵀL (the step keeps (LᵀL + ρI) x up to date), and a simplex projection per node (tens of
 /// iterations); memory: four copies of the fields (x, z, u and (LᵀL + ρI) x: #unknowns × #C doubles
 /// each). Per-handle bounded solves would keep one copy but need an active set per handle (no shared
 /// operator) and lose the partition of unity until normalised.
@@ -38,12 +34,9 @@
 /// the cage to the grid's accuracy. Not linearly precise: W·C ≠ V at rest in general (the paper's
 /// weights reproduce only constants); binding_layout.h deforms with W·C' like the other scalar types.
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -58,16 +51,12 @@ using namespace grid_weights_detail;
 
 constexpr const char* kBbwName = "bounded biharmonic weights";
 constexpr int kBbwMaxIterations = 400;
-constexpr double kBbwTolerance = 1.5e-4;
-/// ADMM penalty ρ = kBbwRhoEigen · λ_min(A), A the 7-point Laplacian of the unknowns: LᵀL's eigenvalues
-/// run from about λ_min(A)² to about 150, and ρ near their geometric mean converges in the fewest
-/// iterations. λ_min(A) follows the domain's thickness in cells, not the grid's: a thin limb needs a
-/// larger ρ than a round blob on the same grid.
-constexpr double kBbwRhoEigen = 12.0;
+constexpr double kBbwTolerance = 1e-4;
+/// ADMM penalty ρ = kBbwRhoScale / n², n the grid's nodes on its longest side: the smooth fields' LᵀL
+/// eigenvalues fall as n⁻⁴ (the largest stay near 150), and ρ near their geometric mean converges in the
+/// fewest iterations (about 0.4 at grid 24, 0.07 at grid 64).
+constexpr double kBbwRhoScale = 300.0;
 constexpr double kBbwAlpha = 1.6;  ///< over-relaxation
-/// Grids of fewer cells start from the harmonic fields, finer ones from the solution on half the cells.
-constexpr int kBbwCoarsestGrid = 16;
-constexpr double kBbwCoarseShare = 0.2;  ///< the progress bar's share of the coarser grids
 
 /// Euclidean projection of v (n values) onto the probability simplex, in place (Held, Wolfe, Crowder;
 /// only the entries above max − 1 can be positive, so only those are sorted).
@@ -130,54 +119,21 @@ inline void boundary_rows(const HarmonicSystem& sys, SpMatR& E, Eigen::SparseMat
   Cb.setFromTriplets(tc.begin(), tc.end());
 }
 
-/// An estimate of the lowest eigenvalue of the SPD matrix A: the lowest Ritz value of a Lanczos run from the constant
-/// vector.
-inline double lowest_eigenvalue(const SpMatR& A, int steps = 60) {
-  const long n = A.rows();
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 1.0 / std::sqrt(double(n))), prev = Eigen::VectorXd::Zero(n), w;
-  std::vector<double> a, b;
-  double beta = 0;
-  for (int i = 0; i < steps; ++i) {
-    w.noalias() = A * q;
-    w -= beta * prev;
-    a.push_back(q.dot(w));
-    w -= a.back() * q;
-    beta = w.norm();
-    if (!(beta > 1e-12 * std::abs(a.back()))) break;
-    b.push_back(beta);
-    prev.swap(q);
-    q = w / beta;
-  }
-  const long m = long(a.size());
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, m);
-  for (long i = 0; i < m; ++i) {
-    T(i, i) = a[static_cast<size_t>(i)];
-    if (i + 1 < m) T(i, i + 1) = T(i + 1, i) = b[static_cast<size_t>(i)];
-  }
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(T, Eigen::EigenvaluesOnly).eigenvalues()[0];
-}
-
-/// Adds columns j0 … j0 + cols − 1 of the sparse F (#unknowns × #C), times `scale`, to the block B.
-inline void add_columns(const Eigen::SparseMatrix<double>& F, long j0, long cols, double scale, Block<K>& B) {
-  for (long c = 0; c < cols; ++c)
-    for (Eigen::SparseMatrix<double>::InnerIterator e(F, j0 + c); e; ++e) B(e.row(), c) += scale * e.value();
-}
-
-/// The ADMM on the grid; X holds the start on entry (the harmonic fields, or with `warm` a coarser
-/// grid's solution) and the weights (z) on return.
+/// The ADMM on the grid; X holds the harmonic start on entry and the weights (z) on return.
 inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, Status& result, const Progress& progress,
-                       int threads, const GridSolverSettings& settings, bool warm) {
+                       int threads, const GridSolverSettings& settings) {
   const long nU = sys.unknowns(), nC = sys.nC, nblk = handle_blocks(nC);
   const int max_iter = settings.max_iterations > 0 ? settings.max_iterations : kBbwMaxIterations;
   const double tol = settings.tolerance > 0 ? settings.tolerance : kBbwTolerance;
-  const double rho = kBbwRhoEigen * lowest_eigenvalue(A);
-  const double alpha = kBbwAlpha;
+  const double longest = double(std::max({sys.g.n[0], sys.g.n[1], sys.g.n[2]}));
+  const double rho = kBbwRhoScale / (longest * longest), alpha = kBbwAlpha;
   SpMatR E;
   Eigen::SparseMatrix<double> Cb;
   boundary_rows(sys, E, Cb);
   const SpMatR Et = E.transpose();
   // f = Aᵀ r − Eᵀ c: the linear term of ½‖A x − r‖² + ½‖E x + c‖².
-  const Eigen::SparseMatrix<double> F = Eigen::SparseMatrix<double>(A) * sys.R - Eigen::SparseMatrix<double>(Et) * Cb;
+  const Eigen::SparseMatrix<double> F =
+      Eigen::SparseMatrix<double>(A) * sys.R - Eigen::SparseMatrix<double>(Et) * Cb;
   Multigrid mg;  // one sweep: with one CG step per x-update a cheaper V-cycle serves as well
   const Status ms = shifted_multigrid(sys, A, std::sqrt(rho), 1, kBbwName, mg);
   if (!ms) return ms;
@@ -202,30 +158,6 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
     apply(xw[static_cast<size_t>(worker)], X[static_cast<size_t>(blk)], QX[static_cast<size_t>(blk)]);
   });
   Fields Z = X, U = zero_fields(nU, nC);
-  // From a coarser grid's solution: the scaled dual for which x = z solves the x-update, u = −∇E(z) / ρ
-  // = (f − LᵀL z) / ρ, reduced to its normal-cone part at z (the multipliers' estimate: equal on a
-  // node's positive weights, at most that on its zeros), so that the first z-update keeps the supports.
-  if (warm)
-    for_handle_blocks(nC, solvers, [&](long blk, int) {
-      const size_t b = static_cast<size_t>(blk);
-      U[b] = X[b] - QX[b] / rho;
-      add_columns(F, blk * K, std::min<long>(K, nC - blk * K), 1.0 / rho, U[b]);
-    });
-  if (warm)
-    parallel_blocks(nU, 512, threads, {}, [&](long u0, long u1, int) {
-      std::vector<double> z(static_cast<size_t>(nC)), g(static_cast<size_t>(nC));
-      for (long n = u0; n < u1; ++n) {
-        gather_node(Z, n, nC, z.data());
-        gather_node(U, n, nC, g.data());
-        double c = 0;
-        int m = 0;
-        for (long j = 0; j < nC; ++j)
-          if (z[j] > 0) c += g[j], ++m;
-        c = m ? c / m : 0;
-        for (long j = 0; j < nC; ++j) g[j] = z[j] > 0 ? c : std::min(g[j], c);
-        scatter_node(U, n, nC, g.data());
-      }
-    });
   // Residual sums per chunk of nodes (not per thread): the results do not depend on the thread count.
   constexpr long chunk = 512;
   std::vector<double> primal_part(static_cast<size_t>((nU + chunk - 1) / chunk)), dual_part(primal_part.size());
@@ -236,7 +168,8 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
       const size_t b = static_cast<size_t>(blk);
       const long j0 = blk * K, cols = std::min<long>(K, nC - j0);
       w.B.noalias() = rho * (Z[b] - U[b]);
-      add_columns(F, j0, cols, 1.0, w.B);
+      for (long c = 0; c < cols; ++c)
+        for (Eigen::SparseMatrix<double>::InnerIterator e(F, j0 + c); e; ++e) w.B(e.row(), c) += e.value();
       descent_step<K>([&](const Block<K>& P, Block<K>& QP) { apply(w, P, QP); },
                       [&](const Block<K>& R, Block<K>& Zp) {
                         vcycle<K>(mg, R, w.mid, w.mg);
@@ -244,29 +177,25 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
                       },
                       w.B, X[b], QX[b], w.step);
     });
-    // z- and u-updates, node by node: a node's values are the rows of the K-wide blocks, in order.
+    // z- and u-updates, node by node.
     parallel_blocks(nU, chunk, threads, {}, [&](long u0, long u1, int) {
-      std::vector<double> v(static_cast<size_t>(nC)), zn(static_cast<size_t>(nC)), scratch;
-      scratch.reserve(static_cast<size_t>(nC));
+      std::vector<double> x(static_cast<size_t>(nC)), z(static_cast<size_t>(nC)), u(static_cast<size_t>(nC)),
+          v(static_cast<size_t>(nC)), zn(static_cast<size_t>(nC)), scratch;
       double p = 0, d = 0;
       for (long n = u0; n < u1; ++n) {
-        for (long b = 0, j = 0; b < nblk; ++b) {
-          const double *x = X[static_cast<size_t>(b)].data() + n * K, *z = Z[static_cast<size_t>(b)].data() + n * K,
-                       *u = U[static_cast<size_t>(b)].data() + n * K;
-          for (int c = 0; c < K && j < nC; ++c, ++j) v[j] = alpha * x[c] + (1 - alpha) * z[c] + u[c];
-        }
+        gather_node(X, n, nC, x.data());
+        gather_node(Z, n, nC, z.data());
+        gather_node(U, n, nC, u.data());
+        for (long j = 0; j < nC; ++j) v[j] = alpha * x[j] + (1 - alpha) * z[j] + u[j];
         std::copy(v.begin(), v.end(), zn.begin());
         project_simplex(zn.data(), nC, scratch);
-        for (long b = 0, j = 0; b < nblk; ++b) {
-          const double* x = X[static_cast<size_t>(b)].data() + n * K;
-          double *z = Z[static_cast<size_t>(b)].data() + n * K, *u = U[static_cast<size_t>(b)].data() + n * K;
-          for (int c = 0; c < K && j < nC; ++c, ++j) {
-            p += (x[c] - zn[j]) * (x[c] - zn[j]);
-            d += (zn[j] - z[c]) * (zn[j] - z[c]);
-            u[c] = v[j] - zn[j];
-            z[c] = zn[j];
-          }
+        for (long j = 0; j < nC; ++j) {
+          u[j] = v[j] - zn[j];
+          p += (x[j] - zn[j]) * (x[j] - zn[j]);
+          d += (zn[j] - z[j]) * (zn[j] - z[j]);
         }
+        scatter_node(Z, n, nC, zn.data());
+        scatter_node(U, n, nC, u.data());
       }
       primal_part[static_cast<size_t>(u0 / chunk)] = p;
       dual_part[static_cast<size_t>(u0 / chunk)] = d;
@@ -274,8 +203,7 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
     return std::make_pair(std::accumulate(primal_part.begin(), primal_part.end(), 0.0),
                           std::accumulate(dual_part.begin(), dual_part.end(), 0.0));
   };
-  if (!admm_iterations(kBbwName, max_iter, tol, rho, double(nU) * double(nC), warm ? 0.15 : 0.3, progress, result,
-                       iterate))
+  if (!admm_iterations(kBbwName, max_iter, tol, rho, double(nU) * double(nC), 0.3, progress, result, iterate))
     return Status::error("cancelled");
   X = std::move(Z);
   return Status::success();
@@ -292,29 +220,10 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
 inline Status bbw_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, const Progress& progress = {},
                              int threads = 0, const GridSolverSettings& settings = {}) {
   using namespace bbw_detail;
-  // Coarse to fine: the solution on the grid of half the cells is the start, so that the supports'
-  // shapes, slow for the ADMM to find, are found where an iteration costs an eighth.
-  const int coarse_grid = grid / 2;
-  if (coarse_grid < kBbwCoarsestGrid || check_harmonic_cage(cage, grid, kBbwName).ok == false)
-    return grid_solve(cage, grid, kBbwName, 0.3, out, progress, threads,
-                      [&](HarmonicSystem& sys, const SpMatR& A, Fields& X, Status& result) {
-                        return bbw_admm(sys, A, X, result, progress, threads, settings, false);
-                      });
-  HarmonicGrid coarse;
-  const Progress coarse_progress = [&](double f) { return report(progress, kBbwCoarseShare * f); };
-  GridSolverSettings coarse_settings = settings;
-  coarse_settings.max_iterations = kBbwMaxIterations;
-  const Status cs = bbw_grid_solve(cage, coarse_grid, coarse, coarse_progress, threads, coarse_settings);
-  if (!cs) return cs;
-  const Progress fine_progress = [&](double f) {
-    return report(progress, kBbwCoarseShare + (1 - kBbwCoarseShare) * f);
-  };
-  return grid_solve(
-      cage, grid, kBbwName, 0.15, out, fine_progress, threads,
-      [&](HarmonicSystem& sys, const SpMatR& A, Fields& X, Status& result) {
-        return bbw_admm(sys, A, X, result, fine_progress, threads, settings, true);
-      },
-      &coarse);
+  return grid_solve(cage, grid, kBbwName, 0.3, out, progress, threads,
+                    [&](HarmonicSystem& sys, const SpMatR& A, Fields& X, Status& result) {
+                      return bbw_admm(sys, A, X, result, progress, threads, settings);
+                    });
 }
 
 /// Bounded biharmonic weights W (#V×#C) of the points V (#V×3) in the cage (see bbw_grid_solve): W ≥ 0,

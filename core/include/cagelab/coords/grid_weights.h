@@ -33,9 +33,7 @@ using Fields = std::vector<Block<K>>;  ///< one #unknowns × K block per K handl
 
 inline long handle_blocks(long nC) { return (nC + K - 1) / K; }
 
-inline Fields zero_fields(long nU, long nC) {
-  return Fields(static_cast<size_t>(handle_blocks(nC)), Block<K>::Zero(nU, K));
-}
+inline Fields zero_fields(long nU, long nC) { return Fields(static_cast<size_t>(handle_blocks(nC)), Block<K>::Zero(nU, K)); }
 
 /// Runs fn(blk, worker) for every handle block on `threads` threads.
 template <class Fn>
@@ -68,38 +66,8 @@ inline Status grid_start(const Mesh& cage, int grid, HarmonicSystem& sys, SpMatR
   A = sys.A;
   X = zero_fields(sys.unknowns(), sys.nC);
   return solve_handles(
-      sys, result, progress, threads,
-      [&](long blk, long, long, const Block<K>& Xb) { X[static_cast<size_t>(blk)] = Xb; }, what, 0.15, f1);
-}
-
-/// The grid of `grid` cells with the fields of a coarser grid's solution as the start (X: `coarse`
-/// interpolated at the unknowns, so every node's values stay non-negative with a sum of 1); `A` keeps
-/// the 7-point Laplacian of the unknowns. Progress in [0, 0.15]. Warnings go to `result`.
-inline Status grid_start_from(const Mesh& cage, int grid, const HarmonicGrid& coarse, HarmonicSystem& sys, SpMatR& A,
-                              Fields& X, Status& result, const Progress& progress, int threads,
-                              const std::string& what) {
-  Status s = harmonic_system(cage, grid, sys, result, progress, threads, what);
-  if (!s) return s;
-  A = sys.A;
-  const long nU = sys.unknowns(), nC = sys.nC;
-  X = zero_fields(nU, nC);
-  if (nU == 0) {
-    result.warnings.push_back(no_unknowns_warning(what));
-    return Status::success();
-  }
-  Eigen::MatrixXd P(nU, 3), W;
-  for (long u = 0; u < nU; ++u) {
-    int i, j, k;
-    sys.g.coords(sys.unk_node[static_cast<size_t>(u)], i, j, k);
-    P.row(u) = sys.g.position(i, j, k).transpose();
-  }
-  s = harmonic_interpolate(coarse, P, W);  // its warnings (nodes outside the coarse grid's domain) do not matter
-  if (!s) return s;
-  for (long blk = 0; blk < handle_blocks(nC); ++blk) {
-    const long j0 = blk * K, cols = std::min<long>(K, nC - j0);
-    X[static_cast<size_t>(blk)].leftCols(cols) = W.middleCols(j0, cols);
-  }
-  return Status::success();
+      sys, result, progress, threads, [&](long blk, long, long, const Block<K>& Xb) { X[static_cast<size_t>(blk)] = Xb; },
+      what, 0.15, f1);
 }
 
 /// The multigrid hierarchy of A + shift·I on the unknowns of `sys`, with `sweeps` smoothing sweeps.
@@ -110,8 +78,7 @@ inline Status shifted_multigrid(const HarmonicSystem& sys, const SpMatR& A, doub
   // The shift keeps the coarse levels well conditioned: coarsen further, so that the LDLT solve, run in
   // every V-cycle, stays cheap.
   build_multigrid(sys.g, std::vector<long>(sys.unk_node), std::move(shifted), mg, 500);
-  if (mg.coarse.info() != Eigen::Success)
-    return Status::error(what + ": the coarse grid system could not be factorised");
+  if (mg.coarse.info() != Eigen::Success) return Status::error(what + ": the coarse grid system could not be factorised");
   mg.sweeps = sweeps;
   return Status::success();
 }
@@ -191,13 +158,11 @@ inline bool admm_iterations(const char* what, int max_iter, double tol, double r
   return true;
 }
 
-/// The frame of a grid type's solve: checks, the grid and its start (progress up to `start_end`): the
-/// harmonic fields, or `coarse` (a coarser grid's solution) when given; then optimise(sys, A, X, result)
-/// on the fields (skipped without unknowns), into `out`.
+/// The frame of a grid type's solve: checks, the grid and its harmonic start (progress up to
+/// `start_end`), then optimise(sys, A, X, result) on the fields (skipped without unknowns), into `out`.
 template <class Optimise>
 inline Status grid_solve(const Mesh& cage, int grid, const std::string& what, double start_end, HarmonicGrid& out,
-                         const Progress& progress, int& threads, Optimise&& optimise,
-                         const HarmonicGrid* coarse = nullptr) {
+                         const Progress& progress, int& threads, Optimise&& optimise) {
   Status s = check_harmonic_cage(cage, grid, what);
   if (!s) return s;
   threads = resolve_thread_count(threads);
@@ -206,8 +171,7 @@ inline Status grid_solve(const Mesh& cage, int grid, const std::string& what, do
     HarmonicSystem sys;
     SpMatR A;
     Fields X;
-    s = coarse ? grid_start_from(cage, grid, *coarse, sys, A, X, result, progress, threads, what)
-               : grid_start(cage, grid, sys, A, X, result, progress, threads, what, start_end);
+    s = grid_start(cage, grid, sys, A, X, result, progress, threads, what, start_end);
     if (!s) return s;
     if (sys.unknowns() > 0) {
       s = optimise(sys, A, X, result);
