@@ -7,7 +7,10 @@
 // Types solved on a grid (harmonic) cost a solve per cage vertex whatever the character's size: they
 // are timed, twice, on the scenes of at most 50k vertices in cages of at most 200 vertices. The types
 // optimised on the grid (bbw, lbc) are timed apart, each bind in a fresh process with its peak memory,
-// beside harmonic coordinates on the same grids (32, 64, 128; --only grids runs only that part):
+// beside harmonic coordinates on the same grids (32, 64, 128; --only grids runs only that part), on the
+// generated blob, on the shared characters in their published cages and on the ogre in cages of 50, 150
+// and 400 vertices generated around it (with the shared data; --quick: the blob and the arm), with a
+// summary of the ratios against the targets (bbw <= 5x, lbc <= 10x harmonic):
 //
 //   cagelab-bench --only grids [--grids 32,64,128]
 //
@@ -45,6 +48,8 @@
 #include "app/state/memory_policy.h"
 #include "cagelab/aligned_storage.h"
 #include "cagelab/cage_check.h"
+#include "cagelab/cage_gen/generate_cage.h"
+#include "cagelab/coords/harmonic.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/weights_io.h"
 
@@ -74,7 +79,8 @@ double system_seconds() {
 double cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double peak_rss_mb() {
@@ -86,7 +92,9 @@ double peak_rss_mb() {
 const char* verdict(bool ok) { return ok ? "PASS" : "MISS"; }
 
 /// Smooth radial bump in [-1, 1] used to make the generated cages non-convex.
-double bump(const Eigen::Vector3d& d) { return std::sin(4.0 * d.x() + 1.0) * std::cos(3.0 * d.y()) * std::sin(2.0 * d.z() + 0.5); }
+double bump(const Eigen::Vector3d& d) {
+  return std::sin(4.0 * d.x() + 1.0) * std::cos(3.0 * d.y()) * std::sin(2.0 * d.z() + 0.5);
+}
 
 /// A closed UV sphere with `lat` rings and `lon` segments (2 + (lat−1)·lon vertices), radius 1 ± 10%.
 Mesh uv_cage(int lat, int lon) {
@@ -122,8 +130,10 @@ Mesh quad_cage(int n) {
             g[static_cast<size_t>((axis + 2) % 3)] = j + dj;
             return vertex(g);
           };
-          if (side) faces.push_back({at(0, 0), at(1, 0), at(1, 1), at(0, 1)});
-          else faces.push_back({at(0, 0), at(0, 1), at(1, 1), at(1, 0)});
+          if (side)
+            faces.push_back({at(0, 0), at(1, 0), at(1, 1), at(0, 1)});
+          else
+            faces.push_back({at(0, 0), at(0, 1), at(1, 1), at(1, 0)});
         }
   Eigen::MatrixXd V(static_cast<Eigen::Index>(P.size()), 3);
   for (size_t i = 0; i < P.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = P[i].transpose();
@@ -237,8 +247,7 @@ bool in_fresh_process(Fn&& fn, double& a, double& b) {
 }
 
 /// One bind, the first in a fresh process: wall and kernel seconds.
-bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, double& seconds,
-               double& system) {
+bool cold_bind(const Mesh& character, const Mesh& cage, CoordKind kind, int threads, double& seconds, double& system) {
   return in_fresh_process(
       [&](double& wall, double& sys) {
         Binding b;
@@ -285,7 +294,8 @@ void bench_outside_check(const Scene& s, int threads) {
   const auto t0 = Clock::now();
   const long outside = count_outside(s.character.V, s.cage, nullptr, threads);
   const double tc = seconds_since(t0);
-  std::printf("  outside-the-cage check (generalized winding number), %s: %.3f s (%ld outside)\n", s.name.c_str(), tc, outside);
+  std::printf("  outside-the-cage check (generalized winding number), %s: %.3f s (%ld outside)\n", s.name.c_str(), tc,
+              outside);
 }
 
 /// One scene, every type of the table: bind (cold and warm), deformation and drag timings, with the
@@ -299,8 +309,10 @@ struct RelativeTarget {
 
 const std::vector<RelativeTarget>& relative_targets() {
   static const std::vector<RelativeTarget> t = {
-      {CoordKind::Somigliana, CoordKind::Green, 3.0, false},   {CoordKind::MaxEntropy, CoordKind::MeanValue, 5.0, false},
-      {CoordKind::MaxLikelihood, CoordKind::MeanValue, 5.0, false}, {CoordKind::QuadMeanValue, CoordKind::MeanValue, 5.0, true},
+      {CoordKind::Somigliana, CoordKind::Green, 3.0, false},
+      {CoordKind::MaxEntropy, CoordKind::MeanValue, 5.0, false},
+      {CoordKind::MaxLikelihood, CoordKind::MeanValue, 5.0, false},
+      {CoordKind::QuadMeanValue, CoordKind::MeanValue, 5.0, true},
       {CoordKind::TriquadGreen, CoordKind::Green, 5.0, true},
   };
   return t;
@@ -317,8 +329,10 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
       continue;
     }
     if (type.on_grid && (nv > 50000 || nc > 200)) {
-      std::printf("  %-8s (a grid solve per cage vertex: timed on scenes of at most 50k vertices and 200 cage "
-                  "vertices)\n", type.token);
+      std::printf(
+          "  %-8s (a grid solve per cage vertex: timed on scenes of at most 50k vertices and 200 cage "
+          "vertices)\n",
+          type.token);
       continue;
     }
     // Targets of the closed-form kernels on this machine; the grid types have none.
@@ -361,17 +375,20 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
         double cold = 0, cold_system = 0, touch = 0, touch_system = 0;
         host_takes_back();
         if (first_touch(nv, cols, threads, touch, touch_system))
-          std::printf("\n        first touch alone of %.0f MB in a fresh process, nothing computed: %.3f s, kernel time %.2f s",
-                      mb, touch, touch_system);
+          std::printf(
+              "\n        first touch alone of %.0f MB in a fresh process, nothing computed: %.3f s, kernel time %.2f s",
+              mb, touch, touch_system);
         if (cold_bind(s.character, s.cage, kind, threads, cold, cold_system))
-          std::printf("\n        cold (fresh process, on the memory that first touch just freed) %.3f s, kernel time %.2f s"
-                      " [cold - warm %.3f s <= 0.2 s: %s]",
-                      cold, cold_system, cold - wb, verdict(cold - wb <= 0.2));
+          std::printf(
+              "\n        cold (fresh process, on the memory that first touch just freed) %.3f s, kernel time %.2f s"
+              " [cold - warm %.3f s <= 0.2 s: %s]",
+              cold, cold_system, cold - wb, verdict(cold - wb <= 0.2));
         host_takes_back();
         if (cold_bind(s.character, s.cage, kind, threads, cold, cold_system))
-          std::printf("\n        cold (fresh process, after the same wait) %.3f s, kernel time %.2f s; warm kernel time"
-                      " %.2f s [cold - warm %.3f s <= 0.2 s: %s]",
-                      cold, cold_system, warm_system, cold - wb, verdict(cold - wb <= 0.2));
+          std::printf(
+              "\n        cold (fresh process, after the same wait) %.3f s, kernel time %.2f s; warm kernel time"
+              " %.2f s [cold - warm %.3f s <= 0.2 s: %s]",
+              cold, cold_system, warm_system, cold - wb, verdict(cold - wb <= 0.2));
       }
     }
     // Targets relative to a reference type bound on the same scene (quad types: on a quad cage, the
@@ -379,11 +396,14 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
     for (const RelativeTarget& r : relative_targets())
       if (with_targets && r.kind == kind && warm_best.count(r.reference) && (!r.quad_scene || s.cage.has_quads())) {
         const double ratio = wb / warm_best[r.reference];
-        std::printf("  [%.2fx %s <= %.0fx: %s]", ratio, coord_kind_name(r.reference), r.ratio, verdict(ratio <= r.ratio));
+        std::printf("  [%.2fx %s <= %.0fx: %s]", ratio, coord_kind_name(r.reference), r.ratio,
+                    verdict(ratio <= r.ratio));
       }
     if (!type.on_grid)
-      std::printf("\n        CPU time: %.2f ns/pair (best warm; the threads' CPU seconds, so waiting for a core does not "
-                  "count)", ns_cpu);
+      std::printf(
+          "\n        CPU time: %.2f ns/pair (best warm; the threads' CPU seconds, so waiting for a core does not "
+          "count)",
+          ns_cpu);
     if (targets) std::printf("  [<= %.0f ns: %s]", ns_target, verdict(ns_cpu <= ns_target));
     std::printf("\n");
     if (!t.status.warnings.empty()) std::printf("        (%s)\n", t.status.warnings.front().c_str());
@@ -399,8 +419,10 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
     // The viewer's pose keeps two float copies of the binding: timed when they fit beside it.
     const double pose_gb = 8.0 * static_cast<double>(nv) * static_cast<double>(b.W().cols() + b.Psi().cols()) / 1e9;
     if (pose_gb > 6.0) {
-      std::printf("        deform (double weights) best %.2f ms; re-pose and drag not timed (the viewer's float "
-                  "copies would take %.1f GB more)\n", 1e3 * best(dd), pose_gb);
+      std::printf(
+          "        deform (double weights) best %.2f ms; re-pose and drag not timed (the viewer's float "
+          "copies would take %.1f GB more)\n",
+          1e3 * best(dd), pose_gb);
       continue;
     }
     PosedCharacter pose(b, threads);
@@ -420,8 +442,9 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
       pose.move_handles(moved, Q);
       dm.push_back(seconds_since(t0));
     }
-    std::printf("        deform (double weights) best %.2f ms median %.2f ms; re-pose (float) best %.2f ms median %.2f ms",
-                1e3 * best(dd), 1e3 * median(dd), 1e3 * best(df), 1e3 * median(df));
+    std::printf(
+        "        deform (double weights) best %.2f ms median %.2f ms; re-pose (float) best %.2f ms median %.2f ms",
+        1e3 * best(dd), 1e3 * median(dd), 1e3 * best(df), 1e3 * median(df));
     if (targets && mvc && nv >= 200000 && nc >= 500) std::printf(" [<= 14 ms: %s]", verdict(best(df) <= 0.014));
     std::printf("; 5-handle drag best %.3f ms median %.3f ms", 1e3 * best(dm), 1e3 * median(dm));
     if (targets && nv >= 200000) std::printf(" [<= 2 ms: %s]", verdict(best(dm) <= 0.002));
@@ -441,16 +464,25 @@ double current_rss_mb() {
 }
 
 /// Bind time targets of the types optimised on the grid: a multiple of harmonic coordinates' bind on the
-/// same grid, and seconds at grid 64.
+/// same grid, and seconds at grid 64 (on the generated blob only: the real pairs differ in size).
 struct GridTarget {
   CoordKind kind;
   double ratio, seconds_at_64;
 };
 
+/// One row of the grid section's summary: a pair on a grid, each grid type's bind seconds (0: not run).
+struct GridRow {
+  std::string pair;
+  int grid = 0;
+  long inside = 0;
+  std::map<CoordKind, double> seconds;
+};
+
 /// The grid types (coord_types.h: on_grid) on each of `grids`: one bind each in a fresh process, its wall
 /// time and its peak memory above the process's at the start; the optimised types against harmonic.
+/// Each grid's line gives its nodes and how many lie inside the cage (a thin character has few).
 void bench_grid_types(const std::string& name, const Mesh& character, const Mesh& cage, int threads,
-                      const std::vector<int>& grids) {
+                      const std::vector<int>& grids, bool absolute_targets, std::vector<GridRow>& rows) {
   const std::vector<GridTarget> targets = {{CoordKind::BoundedBiharmonic, 5.0, 10.0},
                                            {CoordKind::LocalBarycentric, 10.0, 20.0}};
   std::printf("\ngrid types, %s: %ld vertices, cage %ld vertices, %d threads (one bind each, in a fresh process)\n",
@@ -458,9 +490,28 @@ void bench_grid_types(const std::string& name, const Mesh& character, const Mesh
   const CoordParams saved = g_params;
   for (int grid : grids) {
     g_params[CoordParamId::Grid] = grid;
+    GridRow row{name, grid, 0, {}};
+    {
+      Status result;
+      harmonic_detail::HarmonicSystem sys;
+      if (harmonic_detail::harmonic_system(cage, grid, sys, result, {}, threads)) {
+        row.inside = sys.unknowns();
+        std::printf("  grid %3d: %d x %d x %d nodes, %ld inside the cage (%.1f%%)\n", grid, sys.g.n[0], sys.g.n[1],
+                    sys.g.n[2], row.inside,
+                    100.0 * static_cast<double>(row.inside) / static_cast<double>(sys.g.size()));
+      }
+    }
+    // The optimised types keep several copies of the fields (#inside nodes × #C doubles): skip what would
+    // not fit in this machine's memory.
+    const double fields_gb = 8.0 * static_cast<double>(row.inside) * static_cast<double>(cage.vertex_count()) / 1e9;
     double harmonic = 0;
     for (const CoordType& type : coord_types()) {
       if (!type.on_grid) continue;
+      if (type.kind != CoordKind::Harmonic &&
+          8.0 * fields_gb > 0.6 * static_cast<double>(app::available_memory_bytes()) / 1e9) {
+        std::printf("  grid %3d %-8s not run (about %.0f GB of fields)\n", grid, type.token, 8.0 * fields_gb);
+        continue;
+      }
       double seconds = 0, peak = 0;
       const bool ok = in_fresh_process(
           [&](double& wall, double& mb) {
@@ -477,19 +528,94 @@ void bench_grid_types(const std::string& name, const Mesh& character, const Mesh
         std::printf("  grid %3d %-8s bind failed\n", grid, type.token);
         continue;
       }
+      row.seconds[type.kind] = seconds;
       if (type.kind == CoordKind::Harmonic) harmonic = seconds;
       std::printf("  grid %3d %-8s bind %8.3f s, peak memory %6.0f MB", grid, type.token, seconds, peak);
       for (const GridTarget& t : targets)
         if (t.kind == type.kind) {
           if (harmonic > 0)
-            std::printf("  [%.2fx harmonic <= %.0fx: %s]", seconds / harmonic, t.ratio, verdict(seconds <= t.ratio * harmonic));
-          if (grid == 64) std::printf(" [<= %.0f s: %s]", t.seconds_at_64, verdict(seconds <= t.seconds_at_64));
+            std::printf("  [%.2fx harmonic <= %.0fx: %s]", seconds / harmonic, t.ratio,
+                        verdict(seconds <= t.ratio * harmonic));
+          if (grid == 64 && absolute_targets)
+            std::printf(" [<= %.0f s: %s]", t.seconds_at_64, verdict(seconds <= t.seconds_at_64));
         }
       std::printf("\n");
       std::fflush(stdout);
     }
+    rows.push_back(std::move(row));
   }
   g_params = saved;
+}
+
+/// The grid section's summary: per pair and grid, harmonic's bind and the optimised types' against it.
+void print_grid_summary(const std::vector<GridRow>& rows) {
+  std::printf("\ngrid types, summary (bind seconds; bbw <= 5x and lbc <= 10x harmonic on the same grid)\n");
+  int pass = 0, miss = 0;
+  for (const GridRow& r : rows) {
+    const auto at = [&](CoordKind k) {
+      const auto it = r.seconds.find(k);
+      return it == r.seconds.end() ? 0.0 : it->second;
+    };
+    const double h = at(CoordKind::Harmonic);
+    std::printf("  %-44s grid %3d %8ld inside  harmonic %8.3f s", r.pair.c_str(), r.grid, r.inside, h);
+    for (const auto& [kind, ratio] :
+         {std::pair{CoordKind::BoundedBiharmonic, 5.0}, std::pair{CoordKind::LocalBarycentric, 10.0}}) {
+      const double t = at(kind);
+      if (h > 0 && t > 0) {
+        const bool ok = t <= ratio * h;
+        (ok ? pass : miss) += 1;
+        std::printf("  %s %8.3f s %6.2fx %s", coord_kind_name(kind), t, t / h, verdict(ok));
+      } else {
+        std::printf("  %s %8s %7s %s", coord_kind_name(kind), "-", "", "    ");
+      }
+    }
+    std::printf("\n");
+  }
+  std::printf("  %d PASS, %d MISS\n", pass, miss);
+}
+
+/// The pairs of the grid section besides the blob: the shared characters in their published cages, and
+/// cages of `cage_sizes` vertices generated around the ogre (none when the shared data is absent).
+std::vector<Scene> grid_pairs(bool quick, const std::vector<long>& cage_sizes, int threads) {
+  const std::string data = std::string(CAGELAB_ASSETS_DIR) + "/../../shared/data/";
+  std::vector<Scene> pairs;
+  if (!std::filesystem::exists(data)) {
+    std::printf("(../shared/data not found: the grid section times the generated blob only)\n");
+    return pairs;
+  }
+  struct Named {
+    const char *name, *mesh, *cage;
+  };
+  std::vector<Named> shared = {{"arm (shared data)", "arm/arm.obj", "arm/arm_cage.obj"}};
+  if (!quick) {
+    shared.push_back({"manhead (shared data)", "manhead/ManHead.obj", "manhead/manhead_cage_tri.obj"});
+    shared.push_back({"spikybox (shared data)", "spikybox/SpikyBox.obj", "spikybox/spikybox_cage_tri.obj"});
+    shared.push_back({"ogre (shared data)", "ogre/Ogre.obj", "ogre/ogre_cage_tri.obj"});
+  }
+  for (const Named& n : shared) {
+    Scene s{n.name, {}, {}};
+    const Status a = read_mesh(data + n.mesh, s.character), b = a ? read_mesh(data + n.cage, s.cage) : a;
+    if (a && b)
+      pairs.push_back(std::move(s));
+    else
+      std::printf("(%s: %s)\n", n.name, (a ? b : a).message.c_str());
+  }
+  Mesh ogre;
+  if (cage_sizes.empty() || !read_mesh(data + "ogre/Ogre.obj", ogre)) return pairs;
+  for (long n : cage_sizes) {
+    CageGenOptions opt;
+    opt.vertices = n;
+    opt.threads = threads;
+    Scene s{"ogre in a generated " + std::to_string(n) + "-vertex cage", ogre, {}};
+    const Status g = generate_cage(ogre, opt, s.cage);
+    if (g) {
+      s.name = "ogre in a generated cage of " + std::to_string(s.cage.vertex_count()) + " vertices";
+      pairs.push_back(std::move(s));
+    } else {
+      std::printf("(cage of %ld vertices around the ogre: %s)\n", n, g.message.c_str());
+    }
+  }
+  return pairs;
 }
 
 int run_csv(const std::string& mesh_path, const std::string& cage_path, const std::string& coords, int threads,
@@ -505,7 +631,9 @@ int run_csv(const std::string& mesh_path, const std::string& cage_path, const st
                         coords.c_str()),
            1;
   const int nt = resolve_thread_count(threads);
-  std::printf("coords,vertices,cage_vertices,cage_faces,threads,run,cold,seconds,ns_per_pair,cpu_seconds,cpu_ns_per_pair,peak_mb\n");
+  std::printf(
+      "coords,vertices,cage_vertices,cage_faces,threads,run,cold,seconds,ns_per_pair,cpu_seconds,cpu_ns_per_pair,peak_"
+      "mb\n");
   for (int r = 0; r < repeat; ++r) {
     Binding b;
     const BindSample one = bind_once(character, cage, kind, nt, b);
@@ -564,10 +692,16 @@ int main(int argc, char** argv) {
   if (grids.empty()) grids = quick ? std::vector<int>{16, 32} : std::vector<int>{32, 64, 128};
   const auto grid_section = [&] {
     const long n = quick ? 5000 : 50000;
-    bench_grid_types("generated blob " + std::to_string(n / 1000) + "k in 158-vertex cage", blob_character(n),
-                     cage160, nt, grids);
+    std::vector<GridRow> rows;
+    bench_grid_types("generated blob " + std::to_string(n / 1000) + "k in 158-vertex cage", blob_character(n), cage160,
+                     nt, grids, true, rows);
+    for (const Scene& p : grid_pairs(quick, quick ? std::vector<long>{} : std::vector<long>{50, 150, 400}, nt))
+      bench_grid_types(p.name, p.character, p.cage, nt, grids, false, rows);
+    print_grid_summary(rows);
   };
-  const auto part = [&](const char* name) { return only.empty() || std::find(only.begin(), only.end(), name) != only.end(); };
+  const auto part = [&](const char* name) {
+    return only.empty() || std::find(only.begin(), only.end(), name) != only.end();
+  };
   std::vector<Scene> scenes;
   if (quick) {
     scenes.push_back({"generated blob 5k in 160-vertex cage", blob_character(5000), cage160});
@@ -579,8 +713,8 @@ int main(int argc, char** argv) {
     for (long n : {10000L, 50000L, 200000L})
       for (const Mesh* c : {&cage160, &cage500}) {
         if (n == 200000 && c == &cage500) continue;
-        scenes.push_back({"generated blob " + std::to_string(n / 1000) + "k in " +
-                              std::to_string(c->vertex_count()) + "-vertex cage",
+        scenes.push_back({"generated blob " + std::to_string(n / 1000) + "k in " + std::to_string(c->vertex_count()) +
+                              "-vertex cage",
                           blob_character(n), *c});
       }
     const std::string ogre = std::string(CAGELAB_ASSETS_DIR) + "/../../shared/data/ogre/";
