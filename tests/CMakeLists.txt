@@ -50,8 +50,8 @@ endfunction()
 # The core tests in three groups: the files that bind every type of the table (bind.h, stream_bind.h:
 # every kernel, compiled once for all of them), the kernels' own tests, and the rest (files, meshes,
 # tracks). Every file of tests/core must be in one of them.
-set(CAGELAB_CORE_BIND_TESTS test_binding test_cage_gen test_coord_types test_coords_real_data test_frame_export test_stream_bind
-                            test_value_limits)
+set(CAGELAB_CORE_BIND_TESTS test_binding test_cage_gen test_coord_types test_coords_real_data test_fit_pose
+                            test_frame_export test_stream_bind test_value_limits)
 set(CAGELAB_CORE_KERNEL_TESTS test_bounded_biharmonic test_green test_harmonic test_local_barycentric
                               test_max_entropy test_max_likelihood test_mean_value test_metrics
                               test_quad_mean_value test_simd_math test_somigliana test_triquad_green)

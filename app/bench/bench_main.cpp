@@ -49,7 +49,6 @@
 #include "app/state/memory_policy.h"
 #include "cagelab/aligned_storage.h"
 #include "cagelab/cage_check.h"
-#include "cagelab/cage_gen/generate_cage.h"
 #include "cagelab/coords/harmonic.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/weights_io.h"
@@ -608,7 +607,7 @@ std::vector<Scene> grid_pairs(bool quick, const std::vector<long>& cage_sizes, i
     opt.vertices = n;
     opt.threads = threads;
     Scene s{"ogre in a generated " + std::to_string(n) + "-vertex cage", ogre, {}};
-    const Status g = generate_cage(ogre, opt, s.cage);
+    const Status g = app::compute_cage(ogre, opt, s.cage);
     if (g) {
       s.name = "ogre in a generated cage of " + std::to_string(s.cage.vertex_count()) + " vertices";
       pairs.push_back(std::move(s));
