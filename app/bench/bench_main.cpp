@@ -306,9 +306,15 @@ const std::vector<RelativeTarget>& relative_targets() {
   return t;
 }
 
+/// Drag time targets: a type's 5-handle drag as a multiple of a reference type's on the same scene.
+const std::vector<RelativeTarget>& drag_targets() {
+  static const std::vector<RelativeTarget> t = {{CoordKind::Somigliana, CoordKind::Green, 5.0, false}};
+  return t;
+}
+
 void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, bool quick) {
   const long nv = s.character.vertex_count(), nc = s.cage.vertex_count(), nf = s.cage.face_count();
-  std::map<CoordKind, double> warm_best;
+  std::map<CoordKind, double> warm_best, drag_best;
   std::printf("\n%s: %ld vertices, cage %ld vertices / %ld faces, %d threads\n", s.name.c_str(), nv, nc, nf, threads);
   for (const CoordType& type : coord_types()) {
     const CoordKind kind = type.kind;
@@ -425,6 +431,13 @@ void bench_scene(const Scene& s, int threads, int repeat, bool with_targets, boo
     if (targets && mvc && nv >= 200000 && nc >= 500) std::printf(" [<= 14 ms: %s]", verdict(best(df) <= 0.014));
     std::printf("; 5-handle drag best %.3f ms median %.3f ms", 1e3 * best(dm), 1e3 * median(dm));
     if (targets && nv >= 200000) std::printf(" [<= 2 ms: %s]", verdict(best(dm) <= 0.002));
+    drag_best[kind] = best(dm);
+    for (const RelativeTarget& r : drag_targets())
+      if (with_targets && r.kind == kind && drag_best.count(r.reference)) {
+        const double ratio = best(dm) / drag_best[r.reference];
+        std::printf(" [%s's drag %.3f ms: %.2fx <= %.0fx: %s]", coord_kind_name(r.reference),
+                    1e3 * drag_best[r.reference], ratio, r.ratio, verdict(ratio <= r.ratio));
+      }
     std::printf("\n");
   }
   std::printf("  peak memory so far: %.0f MB\n", peak_rss_mb());

@@ -187,9 +187,21 @@ TEST_CASE("PosedCharacter: full re-pose and incremental updates agree with defor
   const Mesh cage = cagelab_test::bumpy_sphere(2);
   const Mesh character = character_in(cage, 2000);
   const double L = bbox_diagonal(cage.V);
-  for (CoordKind kind : {CoordKind::MeanValue, CoordKind::Green}) {
+  // Somigliana with and without bulging: without it a drag changes only the moved vertices' terms,
+  // with it every face's traction (a re-pose); both with the fitted similarity changing every step.
+  struct Case {
+    CoordKind kind;
+    double nu, gamma;
+  };
+  for (const Case& c : {Case{CoordKind::MeanValue, 0, 0}, Case{CoordKind::Green, 0, 0},
+                        Case{CoordKind::Somigliana, 0.3, 0.0}, Case{CoordKind::Somigliana, 0.3, 1.5}}) {
+    const CoordKind kind = c.kind;
+    INFO(coord_kind_name(kind) << " nu " << c.nu << " gamma " << c.gamma);
+    BindOptions o;
+    o.params[CoordParamId::Nu] = c.nu;
+    o.params[CoordParamId::Gamma] = c.gamma;
     Binding b;
-    REQUIRE(bind(character, cage, kind, b).ok);
+    REQUIRE(bind(character, cage, kind, b, {}, o).ok);
     PosedCharacter pose(b);
     CHECK(max_row_distance(pose.vertices(), character.V) <= 1e-6 * L);  // float weights
     CHECK(pose.cage() == cage.V);
@@ -205,12 +217,18 @@ TEST_CASE("PosedCharacter: full re-pose and incremental updates agree with defor
     std::uniform_int_distribution<int> pick(0, static_cast<int>(cage.V.rows()) - 1);
     std::uniform_real_distribution<double> u(-0.02, 0.02);
     Eigen::MatrixXd Q = P;
-    for (int step = 0; step < 200; ++step) {
+    PosedCharacter reference(b);
+    const int steps = kind == CoordKind::Somigliana ? 60 : 200;
+    for (int step = 0; step < steps; ++step) {
       std::vector<int> moved;
-      for (int k = 0; k < 5; ++k) moved.push_back(pick(rng));
+      for (int k = 0; k < 1 + step % 5; ++k) moved.push_back(pick(rng));
       for (int j : moved)
         for (int d = 0; d < 3; ++d) Q(j, d) += u(rng) * L;
       pose.move_handles(moved, Q);
+      if (step % 20 == 19) {
+        reference.set_pose(Q);
+        CHECK(max_row_distance(pose.vertices(), reference.vertices()) <= 1e-12 * L);
+      }
     }
     CHECK(pose.cage() == Q);
     const Eigen::MatrixXd incremental = pose.vertices();

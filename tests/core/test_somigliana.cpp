@@ -313,3 +313,39 @@ TEST_CASE("Somigliana coordinates of degenerate faces, bad input and cancel", "[
   CHECK(W == W0);
   CHECK(Psi == P0);
 }
+
+TEST_CASE("Somigliana deformation terms: without bulging a moved vertex changes only its own rows", "[deform]") {
+  const Mesh cage = cagelab_test::icosphere(1);
+  const Eigen::MatrixXd X = cagelab_test::points_inside(cage, 20, 4);
+  const SomigCoords s = somig(X, cage);
+  Eigen::MatrixXd C = cage.V * rotation().transpose() * 1.3;
+  for (const double gamma : {0.0, 1.5}) {
+    const SomiglianaParams p{0.3, gamma};
+    const std::vector<DeformationTerm> a = somigliana_deformation_terms(cage, C, p);
+    Eigen::MatrixXd D = C;
+    D.row(5) += Eigen::RowVector3d(0.1, -0.05, 0.2);
+    const std::vector<DeformationTerm> b = somigliana_deformation_terms(cage, D, p);
+    REQUIRE(a.size() == b.size());
+    long changed = 0, face_rows = 0;
+    for (size_t t = 0; t < a.size(); ++t)
+      for (long j = 0; j < a[t].K.rows(); ++j) {
+        if (a[t].K.row(j) == b[t].K.row(j)) continue;
+        ++changed;
+        if (a[t].begin >= somigliana_vertex_columns(cage))
+          ++face_rows;
+        else
+          CHECK(j == 5);  // a vertex slot's row is its vertex
+      }
+    INFO("gamma " << gamma);
+    if (gamma == 0)
+      CHECK(changed == somigliana_detail::kVertexSlots);
+    else
+      CHECK(face_rows > cage.F.rows());  // the bulging follows the whole pose
+    // The terms add up to the coefficients, which deform as before.
+    const Eigen::MatrixXd K = somigliana_coefficients(cage, D, p);
+    CHECK((K - expand_coefficients(b, K.rows())).cwiseAbs().maxCoeff() == 0.0);
+    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(X.rows(), 3);
+    for (const DeformationTerm& t : b) V += s.WP.middleCols(t.begin, t.K.rows()) * t.K * t.M.transpose();
+    CHECK(max_row_distance(V, deform(s, cage, D, p)) < 1e-12 * bbox_diagonal(cage.V));
+  }
+}

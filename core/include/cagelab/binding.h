@@ -7,7 +7,7 @@
 ///
 ///   PosedCharacter pose(b);                               // the viewer's fast path
 ///   pose.set_pose(C_posed);                                // full re-pose (float weights)
-///   pose.move_handles({3, 7}, C_posed);                    // O(#V × moved) update while dragging
+///   pose.move_handles({3, 7}, C_posed);                    // O(#V × moved columns) while dragging
 ///   const Eigen::MatrixXd& V_now = pose.vertices();
 ///
 /// Every type: V' = W · A + Psi · B with the coefficients of binding_layout.h. Types without face terms
@@ -23,6 +23,7 @@
 #include "binding_layout.h"
 #include "coord_types.h"
 #include "coords/parallel_blocks.h"
+#include "deformation_terms.h"
 #include "mesh.h"
 #include "progress.h"
 #include "status.h"
@@ -202,12 +203,17 @@ class Binding {
 /// The current pose of a bound character, updated incrementally while handles are dragged.
 ///
 /// Keeps float copies of the weights (memory traffic is what limits both updates) twice: in tiles of
-/// 32 rows × all columns (W's, then Psi's for Green), each tile column-major and contiguous, so that a
-/// re-pose streams through memory once with its accumulators in registers; and column-major, so that
-/// a drag reads just the few columns it needs sequentially. The posed vertices are kept in double. set_pose and move_handles apply the same linear map, so any sequence of
-/// incremental updates stays within double rounding of a full re-pose: nothing drifts. Compared with
-/// Binding::deform (double weights) the positions differ by the float rounding of the weights
-/// (~1e-7 of the cage size). The binding is only read during construction.
+/// 32 rows × all columns (W's, then Psi's), each tile column-major and contiguous, so that a re-pose
+/// streams through memory once with its accumulators in registers; and column-major, so that a drag
+/// reads just the few columns it needs sequentially. The pose's coefficients are kept as deformation
+/// terms (deformation_terms.h): for a type with one identity term the posed vertices are its sum
+/// itself; otherwise (Somigliana) each term's sum S_t (#V×3, double) is kept too and V = Σ_t M_t S_t is
+/// formed again after every update, so that a drag reads only the columns whose K rows changed, even
+/// though the terms' global factors M_t change with every pose. set_pose and move_handles apply the
+/// same linear map, so any sequence of incremental updates stays within double rounding of a full
+/// re-pose: nothing drifts. Compared with Binding::deform (double weights) the positions differ by the
+/// float rounding of the weights (~1e-7 of the cage size). The binding is only read during
+/// construction.
 class PosedCharacter {
  public:
   static constexpr long kTile = 32;  ///< rows per tile
@@ -244,18 +250,22 @@ class PosedCharacter {
   void set_pose(const Eigen::MatrixXd& C_posed) {
     if (!binding_detail::same_shape(C_posed, nc_, 3)) return;
     C_ = C_posed;
-    coef_ = deformation_coefficients(kind_, cage_, C_, params_);
-    std::vector<double> coef(static_cast<size_t>(3 * ncols_));
-    for (long j = 0; j < ncols_; ++j)
-      for (int d = 0; d < 3; ++d) coef[static_cast<size_t>(3 * j + d)] = coef_(j, d);
+    terms_ = deformation_terms(kind_, cage_, C_, params_);
+    plain_ = plain_coefficients(terms_, ncols_);
+    if (!plain_) S_.resize(nv_, 3 * static_cast<long>(terms_.size()));
+    std::vector<double> coef;  // every term's K rows, 3 per row, term after term
+    for (const DeformationTerm& t : terms_)
+      for (long j = 0; j < t.K.rows(); ++j)
+        for (int d = 0; d < 3; ++d) coef.push_back(t.K(j, d));
     parallel_blocks(ntiles_, 64, threads_, Progress{}, [&](long t0, long t1, int) {
       for (long t = t0; t < t1; ++t) pose_tile(t, coef.data());
     });
   }
 
   /// Only the listed cage vertices changed (their new positions are read from C_posed): the columns
-  /// whose coefficients changed are added, O(#V × changed columns): the moved handles' (and, for Green,
-  /// their faces') for types with local coefficients (binding_layout.h).
+  /// whose local coefficients (K rows) changed are added, O(#V × changed columns): the moved handles'
+  /// and, for the types with face terms, their faces'. Terms whose global factor changed (Somigliana's
+  /// fitted similarity) cost one more pass over the kept sums.
   void move_handles(const std::vector<int>& moved, const Eigen::MatrixXd& C_posed) {
     if (!binding_detail::same_shape(C_posed, nc_, 3)) return;
     bool any = false;
@@ -265,19 +275,44 @@ class PosedCharacter {
       any = true;
     }
     if (!any) return;
-    const Eigen::MatrixXd next = deformation_coefficients(kind_, cage_, C_, params_);
-    std::vector<long> cols;
-    std::vector<double> coef;
-    for (long k = 0; k < ncols_; ++k) {
-      if (next.row(k) == coef_.row(k)) continue;
-      cols.push_back(k);
-      for (int d = 0; d < 3; ++d) coef.push_back(next(k, d) - coef_(k, d));
+    std::vector<DeformationTerm> next = deformation_terms(kind_, cage_, C_, params_);
+    if (next.size() != terms_.size()) return set_pose(Eigen::MatrixXd(C_));
+    // Per term, the changed K rows as (column, ΔK).
+    std::vector<std::vector<long>> cols(next.size());
+    std::vector<std::vector<double>> coef(next.size());
+    long changed = 0;
+    bool global = false;
+    for (size_t t = 0; t < next.size(); ++t) {
+      const DeformationTerm &a = terms_[t], &b = next[t];
+      if (a.begin != b.begin || a.K.rows() != b.K.rows()) return set_pose(Eigen::MatrixXd(C_));
+      global = global || a.M != b.M;
+      for (long j = 0; j < b.K.rows(); ++j) {
+        if (b.K.row(j) == a.K.row(j)) continue;
+        cols[t].push_back(b.begin + j);
+        for (int d = 0; d < 3; ++d) coef[t].push_back(b.K(j, d) - a.K(j, d));
+      }
+      changed += static_cast<long>(cols[t].size());
     }
-    coef_ = next;
-    if (cols.empty()) return;
+    // Most columns changed (Somigliana's bulging follows the whole pose): a re-pose reads them faster.
+    if (3 * changed > ncols_) return set_pose(Eigen::MatrixXd(C_));
+    terms_ = std::move(next);
+    if (changed == 0 && !global) return;
     // A few columns: read them whole from the column-major copy (sequential, unlike the tiles).
-    const int threads = nv_ * static_cast<long>(cols.size()) > 200000 ? threads_ : 1;
-    binding_detail::accumulate(cols_.data(), nv_, cols, coef, V_, true, threads);
+    const long work = nv_ * (changed + (plain_ ? 0 : 3 * static_cast<long>(terms_.size())));
+    const int threads = work > 200000 ? threads_ : 1;
+    if (plain_) {
+      binding_detail::accumulate(cols_.data(), nv_, cols[0], coef[0], V_, true, threads);
+      return;
+    }
+    constexpr long kRows = 1024;  // a block's sums stay in cache between the update and the combination
+    parallel_blocks(nv_, kRows, threads, Progress{}, [&](long r0, long r1, int) {
+      for (size_t t = 0; t < terms_.size(); ++t)
+        if (!cols[t].empty())
+          binding_detail::accumulate_rows(cols_.data(), nv_, cols[t].data(), coef[t].data(),
+                                          static_cast<long>(cols[t].size()), S_.data() + 3 * t * nv_, nv_, r0, r1,
+                                          true);
+      combine_rows(r0, r1);
+    });
   }
 
   /// New deformation-time parameters (coord_types.h, CoordParam::at_deform): a full re-pose.
@@ -290,32 +325,47 @@ class PosedCharacter {
   const Eigen::MatrixXd& cage() const { return C_; }      ///< #C×3, the current pose
 
  private:
+  /// One tile's rows: every term's sum over its columns, into V (one identity term) or into S and then V.
   void pose_tile(long t, const double* __restrict coef) {
     const float* __restrict tile = tiles_.data() + t * kTile * ncols_;
-    alignas(64) double ax[kTile] = {}, ay[kTile] = {}, az[kTile] = {};
-    for (long j = 0; j < ncols_; ++j) {
-      const float* __restrict w = tile + j * kTile;
-      const double cx = coef[3 * j], cy = coef[3 * j + 1], cz = coef[3 * j + 2];
+    const long r0 = t * kTile, m = std::min(kTile, nv_ - r0);
+    for (size_t g = 0; g < terms_.size(); ++g) {
+      const DeformationTerm& term = terms_[g];
+      alignas(64) double ax[kTile] = {}, ay[kTile] = {}, az[kTile] = {};
+      for (long j = 0; j < term.K.rows(); ++j, coef += 3) {
+        const float* __restrict w = tile + (term.begin + j) * kTile;
+        const double cx = coef[0], cy = coef[1], cz = coef[2];
 #pragma omp simd
-      for (long i = 0; i < kTile; ++i) {
-        const double v = static_cast<double>(w[i]);
-        ax[i] += v * cx;
-        ay[i] += v * cy;
-        az[i] += v * cz;
+        for (long i = 0; i < kTile; ++i) {
+          const double v = static_cast<double>(w[i]);
+          ax[i] += v * cx;
+          ay[i] += v * cy;
+          az[i] += v * cz;
+        }
       }
+      double* out = plain_ ? V_.data() : S_.data() + 3 * static_cast<long>(g) * nv_;
+      for (long i = 0; i < m; ++i) out[r0 + i] = ax[i], out[nv_ + r0 + i] = ay[i], out[2 * nv_ + r0 + i] = az[i];
     }
-    store_tile(t, ax, ay, az, false);
+    if (!plain_) combine_rows(r0, r0 + m);
   }
 
-  void store_tile(long t, const double* ax, const double* ay, const double* az, bool add) {
-    const long r0 = t * kTile, m = std::min(kTile, nv_ - r0);
-    double* X = V_.data() + r0;
-    double* Y = V_.data() + nv_ + r0;
-    double* Z = V_.data() + 2 * nv_ + r0;
-    if (add) {
-      for (long i = 0; i < m; ++i) X[i] += ax[i], Y[i] += ay[i], Z[i] += az[i];
-    } else {
-      for (long i = 0; i < m; ++i) X[i] = ax[i], Y[i] = ay[i], Z[i] = az[i];
+  /// V(r, :) = Σ_t M_t S_t(r, :) for the rows [r0, r1).
+  void combine_rows(long r0, long r1) {
+    double* __restrict X = V_.data();
+    double* __restrict Y = X + nv_;
+    double* __restrict Z = Y + nv_;
+    for (long i = r0; i < r1; ++i) X[i] = Y[i] = Z[i] = 0.0;
+    for (size_t g = 0; g < terms_.size(); ++g) {
+      const Eigen::Matrix3d& M = terms_[g].M;
+      const double* __restrict sx = S_.data() + 3 * static_cast<long>(g) * nv_;
+      const double* __restrict sy = sx + nv_;
+      const double* __restrict sz = sy + nv_;
+#pragma omp simd
+      for (long i = r0; i < r1; ++i) {
+        X[i] += M(0, 0) * sx[i] + M(0, 1) * sy[i] + M(0, 2) * sz[i];
+        Y[i] += M(1, 0) * sx[i] + M(1, 1) * sy[i] + M(1, 2) * sz[i];
+        Z[i] += M(2, 0) * sx[i] + M(2, 1) * sy[i] + M(2, 2) * sz[i];
+      }
     }
   }
 
@@ -327,8 +377,10 @@ class PosedCharacter {
   Eigen::MatrixXf tiles_;  // ntiles × (32 × ncols) floats, see above
   Eigen::MatrixXf cols_;   // #V × ncols floats, column-major (the same values), for move_handles
   Eigen::MatrixXd C_;      // current pose
-  Eigen::MatrixXd coef_;   // its coefficients (binding_layout.h)
-  Eigen::MatrixXd V_;      // current vertices
+  std::vector<DeformationTerm> terms_;  // its coefficients (deformation_terms.h)
+  bool plain_ = true;                   // one identity term: V is its sum
+  Eigen::MatrixXd S_;                   // #V × 3·#terms: each term's sum (unless plain_)
+  Eigen::MatrixXd V_;                   // current vertices
 };
 
 }  // namespace cagelab

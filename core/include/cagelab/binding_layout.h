@@ -9,14 +9,17 @@
 /// A = C_posed and Kp = 0. Green adds one face column per cage triangle with B = the posed normals times
 /// the stretch factor; triquad Green four per quad (coords/triquad_green.h). Somigliana's weights are
 /// 3×3 matrices: 9 columns per cage vertex and 4 per face, its coefficients fitted to the whole pose,
-/// with the Poisson ratio and the bulging (coords/somigliana.h). Everything that stores, reads or
+/// with the Poisson ratio and the bulging (coords/somigliana.h); they come as deformation terms
+/// (deformation_terms.h), whose global factors keep a drag local. Everything that stores, reads or
 /// applies a binding (binding.h, weights files, the viewer's pose) goes through these functions.
 #include <Eigen/Core>
+#include <vector>
 
 #include "coord_types.h"
 #include "coords/green.h"
 #include "coords/somigliana.h"
 #include "coords/triquad_green.h"
+#include "deformation_terms.h"
 #include "mesh.h"
 
 namespace cagelab {
@@ -36,23 +39,35 @@ inline long face_columns(CoordKind kind, const Mesh& cage) {
   }
 }
 
-/// The (Kw + Kp)×3 coefficients of a pose C_posed (#C×3) of `rest` (the cage the binding was made
-/// with), for the type's deformation-time parameters in `params`.
-inline Eigen::MatrixXd deformation_coefficients(CoordKind kind, const Mesh& rest, const Eigen::MatrixXd& C_posed,
-                                                const CoordParams& params) {
+/// The coefficients of a pose C_posed (#C×3) of `rest` (the cage the binding was made with) as
+/// deformation terms (deformation_terms.h), for the type's deformation-time parameters in `params`:
+/// one identity term over all columns for every type but Somigliana, whose fitted similarity is global.
+/// No terms when C_posed is not #C×3.
+inline std::vector<DeformationTerm> deformation_terms(CoordKind kind, const Mesh& rest, const Eigen::MatrixXd& C_posed,
+                                                      const CoordParams& params) {
   if (kind == CoordKind::Somigliana)
-    return somigliana_coefficients(rest, C_posed,
-                                   SomiglianaParams{params[CoordParamId::Nu], params[CoordParamId::Gamma]});
+    return somigliana_deformation_terms(rest, C_posed,
+                                        SomiglianaParams{params[CoordParamId::Nu], params[CoordParamId::Gamma]});
+  if (C_posed.rows() != rest.V.rows() || C_posed.cols() != 3) return {};
   const long kw = vertex_columns(kind, rest), kp = face_columns(kind, rest);
-  Eigen::MatrixXd coef(kw + kp, 3);
+  std::vector<DeformationTerm> terms(1);
+  Eigen::MatrixXd& coef = terms[0].K;
+  coef.resize(kw + kp, 3);
   coef.topRows(kw) = C_posed;
   if (kind == CoordKind::Green) coef.bottomRows(kp) = green_face_terms(rest.V, C_posed, rest.F);
   if (kind == CoordKind::TriquadGreen) coef.bottomRows(kp) = triquad_green_face_coefficients(rest, C_posed);
-  return coef;
+  return terms;
 }
 
-/// True when moving cage vertex j changes only coefficient row j and the rows of the faces around j
-/// (so a drag can update just those columns); false when a pose changes coefficients globally.
-inline bool local_coefficients(CoordKind kind) { return kind != CoordKind::Somigliana; }
+/// The (Kw + Kp)×3 coefficients of a pose C_posed (#C×3) of `rest`: its deformation terms added up
+/// (0×3 when C_posed is not #C×3).
+inline Eigen::MatrixXd deformation_coefficients(CoordKind kind, const Mesh& rest, const Eigen::MatrixXd& C_posed,
+                                                const CoordParams& params) {
+  std::vector<DeformationTerm> terms = deformation_terms(kind, rest, C_posed, params);
+  if (terms.empty()) return Eigen::MatrixXd(0, 3);
+  const long ncols = vertex_columns(kind, rest) + face_columns(kind, rest);
+  if (plain_coefficients(terms, ncols)) return std::move(terms[0].K);
+  return expand_coefficients(terms, ncols);
+}
 
 }  // namespace cagelab

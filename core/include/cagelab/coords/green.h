@@ -265,6 +265,24 @@ __attribute__((always_inline)) inline void face_terms(const FaceArrays& A, long 
   o3 = A.g[2][f] * (d3 * omega + h * I3) + h * (A.M[4][f] * I1 + A.M[5][f] * I2);
 }
 
+/// Face f's terms for the kPointLanes points (xs, ys, zs), one per vector lane: its φ terms added into
+/// the lanes a1, a2, a3 of its corners (not restrict: a degenerate face may repeat a vertex), its ψ
+/// stored into pf; then each(l, Ω, near_edge) for lane l, inlined into the same vector loop.
+template <class Each>
+__attribute__((always_inline)) inline void face_lanes(const FaceArrays& A, long f, const double* xs, const double* ys,
+                                                      const double* zs, double* a1, double* a2, double* a3,
+                                                      double* __restrict pf, Each&& each) {
+#pragma omp simd
+  for (int l = 0; l < kPointLanes; ++l) {
+    double o1, o2, o3, om, ne;
+    face_terms(A, f, xs[l], ys[l], zs[l], pf[l], o1, o2, o3, om, ne);
+    a1[l] += o1;
+    a2[l] += o2;
+    a3[l] += o3;
+    each(l, om, ne);
+  }
+}
+
 }  // namespace green_detail
 
 /// Doubles of scratch space green_point needs for a cage of `nf` faces.
@@ -358,23 +376,12 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
     return GreenPointKind::Inside;
   }
 
-  // Outside or on the cage: add (1 − w) × (x in the affine frame of its nearest face). Prefer the faces
-  // whose outward prism holds x (the paper's extension through the face that sees x).
-  long best = -1;
-  double best_d = std::numeric_limits<double>::infinity();
-  bool best_prism = false;
-  for (long f = 0; f < nf; ++f) {
-    const Eigen::Vector3d a = A.corner(0, f), b = A.corner(1, f), c = A.corner(2, f), nn = A.normal(f);
-    const double hh = nn.dot(X - a);  // ≥ 0 outside the face
-    const Eigen::Vector3d foot = X - hh * nn;
-    const Eigen::Vector3d N = (b - a).cross(c - a);
-    const bool inside = N.dot((b - foot).cross(c - foot)) >= 0 && N.dot((c - foot).cross(a - foot)) >= 0 &&
-                        N.dot((a - foot).cross(b - foot)) >= 0;
-    const bool prism = inside && hh >= -1e-12 * cage.scale;
-    double bary[3];
-    const double dist = prism ? std::abs(hh) : std::sqrt(closest_point_on_triangle(X, a, b, c, bary));
-    if ((prism && !best_prism) || (prism == best_prism && dist < best_d)) best = f, best_d = dist, best_prism = prism;
-  }
+  // Outside or on the cage: add (1 − w) × (x in the affine frame of the face that sees it, else of the
+  // nearest face: the paper's extension).
+  ExtensionFace ext;
+  for (long f = 0; f < nf; ++f)
+    ext.consider_triangle(f, X, A.corner(0, f), A.corner(1, f), A.corner(2, f), A.normal(f), cage.scale);
+  const long best = ext.face;
   if (best >= 0 && cage.two_area[best] > 0) add_frame(best, 1.0 - w);
   return w < 0.5 ? GreenPointKind::Outside : GreenPointKind::Boundary;
 }
@@ -403,22 +410,12 @@ inline void green_points(const GreenCage& cage, const double* px, const double* 
   const int* c1 = cage.corner[0].data();
   const int* c2 = cage.corner[1].data();
   const int* c3 = cage.corner[2].data();
-  for (long f = 0; f < nf; ++f) {
-    double* a1 = acc + L * c1[f];  // not restrict: a degenerate face may repeat a vertex
-    double* a2 = acc + L * c2[f];
-    double* a3 = acc + L * c3[f];
-    double* __restrict pf = ps + L * f;
-#pragma omp simd
-    for (int l = 0; l < L; ++l) {
-      double o1, o2, o3, om, ne;
-      green_detail::face_terms(A, f, xs[l], ys[l], zs[l], pf[l], o1, o2, o3, om, ne);
-      a1[l] += o1;
-      a2[l] += o2;
-      a3[l] += o3;
-      omega_sum[l] += om;
-      near_edge[l] = std::max(near_edge[l], ne);
-    }
-  }
+  for (long f = 0; f < nf; ++f)
+    green_detail::face_lanes(A, f, xs, ys, zs, acc + L * c1[f], acc + L * c2[f], acc + L * c3[f], ps + L * f,
+                             [&](int l, double om, double ne) {
+                               omega_sum[l] += om;
+                               near_edge[l] = std::max(near_edge[l], ne);
+                             });
   for (long j = 0; j < nc; ++j) pts.store(acc + L * j, phi + j * ld);
   for (long f = 0; f < nf; ++f) pts.store(ps + L * f, psi + f * ld);
   double* row_phi = scratch + L * (nc + nf);

@@ -38,6 +38,9 @@
 /// rest face to the posed one and V_0 the rest cage's volume; σ is then projected (least change,
 /// area-weighted) onto the tractions of zero net force. μ cancels (U carries 1/μ). So γ = 0 means no
 /// bulging, and every similarity of the cage moves the character by the same similarity.
+/// somigliana_deformation_terms gives these coefficients with the fitted similarity factored out
+/// (deformation_terms.h): without bulging, moving a few cage vertices changes only their own rows, so a
+/// drag reads only their columns; the bulging follows the whole pose (every face's σ_f).
 ///
 /// Points outside the cage or on it: the principal value plus, on one face (the one whose outward prism
 /// holds the point, else the nearest), the solid angle 4π(1 − w) that the point misses (w = winding
@@ -58,6 +61,7 @@
 
 #include "../aligned_storage.h"
 #include "../closest_point.h"
+#include "../deformation_terms.h"
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
@@ -393,25 +397,16 @@ inline SomiglianaPointKind somigliana_point(const SomiglianaCage& cage, const do
   if (inside) {
     if (closest >= 0 && ratio[closest] < 2e-8) cont = closest;  // close to an edge: rounding of the frames
   } else {
-    // Prefer the faces whose outward prism holds x (the face that sees it), else the nearest.
+    // The face whose outward prism holds x (the face that sees it), else the nearest.
     const Eigen::Vector3d X(x[0], x[1], x[2]);
-    double best_d = std::numeric_limits<double>::infinity();
-    bool best_prism = false;
+    ExtensionFace ext;
     for (long f = 0; f < nf; ++f) {
       const auto& T = cage.faces[static_cast<size_t>(f)];
-      if (!(T.two_area > 0)) continue;
-      const Eigen::Vector3d a(T.p[0][0], T.p[0][1], T.p[0][2]), b(T.p[1][0], T.p[1][1], T.p[1][2]),
-          c(T.p[2][0], T.p[2][1], T.p[2][2]), nn(T.n[0], T.n[1], T.n[2]);
-      const double hh = nn.dot(X - a);  // ≥ 0 outside the face
-      const Eigen::Vector3d foot = X - hh * nn;
-      const Eigen::Vector3d N = (b - a).cross(c - a);
-      const bool in = N.dot((b - foot).cross(c - foot)) >= 0 && N.dot((c - foot).cross(a - foot)) >= 0 &&
-                      N.dot((a - foot).cross(b - foot)) >= 0;
-      const bool prism = in && hh >= -1e-12 * cage.scale;
-      double bary[3];
-      const double dist = prism ? std::abs(hh) : std::sqrt(closest_point_on_triangle(X, a, b, c, bary));
-      if ((prism && !best_prism) || (prism == best_prism && dist < best_d)) cont = f, best_d = dist, best_prism = prism;
+      ext.consider_triangle(
+          f, X, Eigen::Vector3d(T.p[0][0], T.p[0][1], T.p[0][2]), Eigen::Vector3d(T.p[1][0], T.p[1][1], T.p[1][2]),
+          Eigen::Vector3d(T.p[2][0], T.p[2][1], T.p[2][2]), Eigen::Vector3d(T.n[0], T.n[1], T.n[2]), cage.scale);
     }
+    cont = ext.face;
   }
   if (cont >= 0) {
     double om;
@@ -468,10 +463,11 @@ inline void somigliana_points(const SomiglianaCage& cage, const double* px, cons
       near_edge[l] = std::max(near_edge[l], ne);
     }
   }
-  for (long j = 0; j < nc; ++j)
-    for (int s = 0; s < VS; ++s) pts.store(acc + L * (VS * j + s), w + (s * nc + j) * ld);
-  for (long f = 0; f < nf; ++f)
-    for (int s = 0; s < kFaceSlots; ++s) pts.store(fc + L * (kFaceSlots * f + s), p + (s * nf + f) * ld);
+  // Column after column: consecutive stores stay in neighbouring pages of the result.
+  for (int s = 0; s < VS; ++s)
+    for (long j = 0; j < nc; ++j) pts.store(acc + L * (VS * j + s), w + (s * nc + j) * ld);
+  for (int s = 0; s < kFaceSlots; ++s)
+    for (long f = 0; f < nf; ++f) pts.store(fc + L * (kFaceSlots * f + s), p + (s * nf + f) * ld);
   double* row_w = scratch + L * (VS * nc + kFaceSlots * nf);
   double* row_p = row_w + VS * nc;
   double* row_scratch = row_p + kFaceSlots * nf;
@@ -542,15 +538,17 @@ inline double swept_volume(const Eigen::Vector3d r[3], const Eigen::Vector3d p[3
 
 }  // namespace somigliana_detail
 
-/// The (Kw + Kp)×3 coefficients of a posed cage: deformed = [W Psi] · somigliana_coefficients(rest_cage,
-/// C_posed, params), with W, Psi from somigliana_coordinates for rest_cage and C_posed #C×3 (same
-/// vertices as rest_cage). Implements the global variant described at the top of the file. Returns an
-/// empty (0×3) matrix when C_posed's shape does not match the cage.
-inline Eigen::MatrixXd somigliana_coefficients(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed,
-                                               const SomiglianaParams& params) {
+/// The Somigliana deformation of a posed cage as deformation terms (deformation_terms.h): W's slot-s
+/// columns of every vertex form term s, with K = C_posed and M = I (φ), (κ − 1)[R e_m]× (q̂) or κ R E Rᵀ
+/// (P̂, E the slot's traceless basis matrix), and Psi's columns one term with M = s R and K the rest
+/// normals and axes times σ_f / s. Only the fitted similarity (R, s) is global: with γ = 0, σ_f / s does
+/// not depend on the pose, so a drag changes K only in the moved vertices' rows. C_posed is #C×3 (same
+/// vertices as rest_cage); returns no terms when its shape does not match.
+inline std::vector<DeformationTerm> somigliana_deformation_terms(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed,
+                                                                 const SomiglianaParams& params) {
   using namespace somigliana_detail;
   const long nc = rest_cage.V.rows(), nf = rest_cage.F.rows();
-  if (C_posed.rows() != nc || C_posed.cols() != 3 || nc == 0) return Eigen::MatrixXd(0, 3);
+  if (C_posed.rows() != nc || C_posed.cols() != 3 || nc == 0) return {};
   const double nu = std::isfinite(params.nu) ? std::clamp(params.nu, 0.0, 0.49) : 0.0;
   const double gamma2 = std::isfinite(params.gamma) ? params.gamma * params.gamma : 0.0;
   const Eigen::MatrixXd& C0 = rest_cage.V;
@@ -579,21 +577,22 @@ inline Eigen::MatrixXd somigliana_coefficients(const Mesh& rest_cage, const Eige
     a0[static_cast<size_t>(f)] = N.norm();
     if (N.norm() > 0) n0[static_cast<size_t>(f)] = N / N.norm();
   }
-  // Normal stretch h_f and traction magnitude σ_f (μ = 1).
+  // Traction magnitude over the scale, σ_f / s = 2 (e_f + ν/(1 − 2ν) (2 + e_f)) with the normal stretch
+  // h_f = s e_f (μ = 1); without bulging e_f = 1 for every pose.
   const double lam_ratio = nu / (1.0 - 2.0 * nu);
   Eigen::VectorXd sigma(nf);
   const double vol_reg = s * s * s * vol0;
   for (long f = 0; f < nf; ++f) {
-    double hf = s;
+    double ef = 1.0;
     if (gamma2 > 0 && vol_reg > 0) {
       Eigen::Vector3d r[3], p[3];
       for (int k = 0; k < 3; ++k) {
         r[k] = s * R * C0.row(F(f, k)).transpose() + t.transpose();
         p[k] = C_posed.row(F(f, k)).transpose();
       }
-      hf = s * std::exp(std::clamp(gamma2 * swept_volume(r, p) / vol_reg, -40.0, 40.0));
+      ef = std::exp(std::clamp(gamma2 * swept_volume(r, p) / vol_reg, -40.0, 40.0));
     }
-    sigma(f) = 2.0 * (hf + lam_ratio * (2.0 * s + hf));
+    sigma(f) = 2.0 * (ef + lam_ratio * (2.0 + ef));
   }
   // Least change of σ (area-weighted) that balances the net force Σ a_f σ_f n_f (rest frame).
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
@@ -611,26 +610,43 @@ inline Eigen::MatrixXd somigliana_coefficients(const Mesh& rest_cage, const Eige
 
   const double kappa = 1.0 / (2.0 * (1.0 - nu));
   const double face_k = 1.0 / (4.0 * (1.0 - nu));  // 4π / (16π(1 − ν)): Kelvin's U with ψ = S/(4π), τ = R n/(4π)
-  Eigen::MatrixXd K(somigliana_vertex_columns(rest_cage) + somigliana_face_columns(rest_cage), 3);
-  const Eigen::Vector3d Rx = R.col(0), Ry = R.col(1), Rz = R.col(2);
-  for (long v = 0; v < nc; ++v) {
-    const Eigen::Vector3d c = C_posed.row(v).transpose();
-    const Eigen::Vector3d d = R.transpose() * c;  // the posed vertex in the rest frame
-    K.row(v) = c.transpose();
-    for (int m = 0; m < 3; ++m) K.row((1 + m) * nc + v) = (kappa - 1.0) * R.col(m).cross(c).transpose();
-    K.row(4 * nc + v) = kappa * (Rx * d(0) - Rz * d(2)).transpose();
-    K.row(5 * nc + v) = kappa * (Ry * d(1) - Rz * d(2)).transpose();
-    K.row(6 * nc + v) = kappa * (Rx * d(1) + Ry * d(0)).transpose();
-    K.row(7 * nc + v) = kappa * (Rx * d(2) + Rz * d(0)).transpose();
-    K.row(8 * nc + v) = kappa * (Ry * d(2) + Rz * d(1)).transpose();
+  std::vector<DeformationTerm> terms(kVertexSlots + 1);
+  for (int slot = 0; slot < kVertexSlots; ++slot) terms[slot].begin = slot * nc, terms[slot].K = C_posed;
+  for (int m = 0; m < 3; ++m) {  // (κ − 1) (R e_m) × c
+    const Eigen::Vector3d r = R.col(m);
+    terms[1 + m].M << 0, -r(2), r(1), r(2), 0, -r(0), -r(1), r(0), 0;
+    terms[1 + m].M *= kappa - 1.0;
   }
-  const long base = somigliana_vertex_columns(rest_cage);
+  // P̂'s slots (xx, yy, xy, xz, yz; zz = −xx − yy) as symmetric traceless matrices E: κ R E Rᵀ c.
+  const int ei[5] = {0, 1, 0, 0, 1}, ej[5] = {0, 1, 1, 2, 2};
+  for (int p = 0; p < 5; ++p) {
+    Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
+    E(ei[p], ej[p]) = E(ej[p], ei[p]) = 1.0;
+    if (p < 2) E(2, 2) = -1.0;
+    terms[4 + p].M = kappa * R * E * R.transpose();
+  }
+  DeformationTerm& face = terms[kVertexSlots];
+  face.begin = somigliana_vertex_columns(rest_cage);
+  face.K = Eigen::MatrixXd::Zero(somigliana_face_columns(rest_cage), 3);
+  face.M = s * R;
   for (long f = 0; f < nf; ++f) {
     const double beta = face_k * sigma(f);
-    K.row(base + f) = beta * (3.0 - 4.0 * nu) * (R * n0[static_cast<size_t>(f)]).transpose();
-    for (int m = 0; m < 3; ++m) K.row(base + (1 + m) * nf + f) = beta * R.col(m).transpose();
+    face.K.row(f) = beta * (3.0 - 4.0 * nu) * n0[static_cast<size_t>(f)].transpose();
+    for (int m = 0; m < 3; ++m) face.K((1 + m) * nf + f, m) = beta;
   }
-  return K;
+  return terms;
+}
+
+/// The (Kw + Kp)×3 coefficients of a posed cage: deformed = [W Psi] · somigliana_coefficients(rest_cage,
+/// C_posed, params), with W, Psi from somigliana_coordinates for rest_cage and C_posed #C×3 (same
+/// vertices as rest_cage): the terms of somigliana_deformation_terms added up. Implements the global
+/// variant described at the top of the file. Returns an empty (0×3) matrix when C_posed's shape does
+/// not match the cage.
+inline Eigen::MatrixXd somigliana_coefficients(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed,
+                                               const SomiglianaParams& params) {
+  const std::vector<DeformationTerm> terms = somigliana_deformation_terms(rest_cage, C_posed, params);
+  if (terms.empty()) return Eigen::MatrixXd(0, 3);
+  return expand_coefficients(terms, somigliana_vertex_columns(rest_cage) + somigliana_face_columns(rest_cage));
 }
 
 }  // namespace cagelab

@@ -415,24 +415,10 @@ inline void add_frame(const TriquadGreenCage& cage, long face, const Eigen::Vect
 /// The face for the exterior extension and the interior limit (green.h's choice): one whose outward
 /// prism holds x, else the nearest; triangles below nt, quads from nt on.
 inline long extension_face(const TriquadGreenCage& cage, const Eigen::Vector3d& x) {
-  long best = -1;
-  double best_d = std::numeric_limits<double>::infinity();
-  bool best_prism = false;
-  auto consider = [&](long f, bool prism, double dist) {
-    if ((prism && !best_prism) || (prism == best_prism && dist < best_d)) best = f, best_d = dist, best_prism = prism;
-  };
+  ExtensionFace ext;
   const green_detail::FaceArrays A(cage.tris);
-  for (long f = 0; f < cage.nt; ++f) {
-    const Eigen::Vector3d a = A.corner(0, f), b = A.corner(1, f), c = A.corner(2, f), nn = A.normal(f);
-    const double hh = nn.dot(x - a);
-    const Eigen::Vector3d foot = x - hh * nn;
-    const Eigen::Vector3d N = (b - a).cross(c - a);
-    const bool inside = N.dot((b - foot).cross(c - foot)) >= 0 && N.dot((c - foot).cross(a - foot)) >= 0 &&
-                        N.dot((a - foot).cross(b - foot)) >= 0;
-    const bool prism = inside && hh >= -1e-12 * cage.scale && N.squaredNorm() > 0;
-    double bary[3];
-    consider(f, prism, prism ? std::abs(hh) : std::sqrt(closest_point_on_triangle(x, a, b, c, bary)));
-  }
+  for (long f = 0; f < cage.nt; ++f)
+    ext.consider_triangle(f, x, A.corner(0, f), A.corner(1, f), A.corner(2, f), A.normal(f), cage.scale);
   for (long q = 0; q < cage.nq; ++q) {
     const Patch P(cage.quads, q);
     double u, v;
@@ -440,9 +426,9 @@ inline long extension_face(const TriquadGreenCage& cage, const Eigen::Vector3d& 
     const double d = std::sqrt(closest_on_patch(P, x, u, v, interior));
     const Eigen::Vector3d n = P.normal(u, v);
     const bool prism = interior && n.dot(x - P.at(u, v)) >= -1e-12 * cage.scale * n.norm();
-    consider(cage.nt + q, prism, d);
+    ext.consider(cage.nt + q, prism, d);
   }
-  return best;
+  return ext.face;
 }
 
 /// Doubles of scratch space triquad_points needs.
@@ -469,25 +455,16 @@ inline void triquad_points(const TriquadGreenCage& cage, const double* px, const
   // Triangles: green.h's closed form, eight points at once.
   const green_detail::FaceArrays A(cage.tris);
   for (long f = 0; f < cage.nt; ++f) {
-    double* a1 = acc + L * cage.tris.corner[0][static_cast<size_t>(f)];
-    double* a2 = acc + L * cage.tris.corner[1][static_cast<size_t>(f)];
-    double* a3 = acc + L * cage.tris.corner[2][static_cast<size_t>(f)];
-    double* __restrict pf = ps + L * cage.tri_column[static_cast<size_t>(f)];
-    const double cx = cage.tri_c[0][static_cast<size_t>(f)], cy = cage.tri_c[1][static_cast<size_t>(f)];
-    const double cz = cage.tri_c[2][static_cast<size_t>(f)], R = cage.tri_R[static_cast<size_t>(f)];
-#pragma omp simd
-    for (int l = 0; l < L; ++l) {
-      double o1, o2, o3, om, ne;
-      green_detail::face_terms(A, f, xs[l], ys[l], zs[l], pf[l], o1, o2, o3, om, ne);
-      a1[l] += o1;
-      a2[l] += o2;
-      a3[l] += o3;
-      const double dx = xs[l] - cx, dy = ys[l] - cy, dz = zs[l] - cz;
-      const double d = std::sqrt(dx * dx + dy * dy + dz * dz) - R;
-      const bool closer = d < near_dist[l];
-      near_dist[l] = closer ? d : near_dist[l];
-      near_face[l] = closer ? static_cast<double>(f) : near_face[l];
-    }
+    const size_t s = static_cast<size_t>(f);
+    const double cx = cage.tri_c[0][s], cy = cage.tri_c[1][s], cz = cage.tri_c[2][s], R = cage.tri_R[s];
+    green_detail::face_lanes(A, f, xs, ys, zs, acc + L * cage.tris.corner[0][s], acc + L * cage.tris.corner[1][s],
+                             acc + L * cage.tris.corner[2][s], ps + L * cage.tri_column[s], [&](int l, double, double) {
+                               const double dx = xs[l] - cx, dy = ys[l] - cy, dz = zs[l] - cz;
+                               const double d = std::sqrt(dx * dx + dy * dy + dz * dz) - R;
+                               const bool closer = d < near_dist[l];
+                               near_dist[l] = closer ? d : near_dist[l];
+                               near_face[l] = closer ? static_cast<double>(f) : near_face[l];
+                             });
   }
 
   // Quads: one Gauss rule for the lanes that see the quad from afar, the adaptive rule for the others.
