@@ -299,20 +299,12 @@ class PosedCharacter {
     if (changed == 0 && !global) return;
     // A few columns: read them whole from the column-major copy (sequential, unlike the tiles).
     const long work = nv_ * (changed + (plain_ ? 0 : 3 * static_cast<long>(terms_.size())));
-    const int threads = work > 200000 ? threads_ : 1;
+    const int threads = work > (plain_ ? 200000 : 1000000) ? threads_ : 1;
     if (plain_) {
       binding_detail::accumulate(cols_.data(), nv_, cols[0], coef[0], V_, true, threads);
       return;
     }
-    constexpr long kRows = 1024;  // a block's sums stay in cache between the update and the combination
-    parallel_blocks(nv_, kRows, threads, Progress{}, [&](long r0, long r1, int) {
-      for (size_t t = 0; t < terms_.size(); ++t)
-        if (!cols[t].empty())
-          binding_detail::accumulate_rows(cols_.data(), nv_, cols[t].data(), coef[t].data(),
-                                          static_cast<long>(cols[t].size()), S_.data() + 3 * t * nv_, nv_, r0, r1,
-                                          true);
-      combine_rows(r0, r1);
-    });
+    parallel_blocks(nv_, 1024, threads, Progress{}, [&](long r0, long r1, int) { update_rows(cols, coef, r0, r1); });
   }
 
   /// New deformation-time parameters (coord_types.h, CoordParam::at_deform): a full re-pose.
@@ -347,6 +339,44 @@ class PosedCharacter {
       for (long i = 0; i < m; ++i) out[r0 + i] = ax[i], out[nv_ + r0 + i] = ay[i], out[2 * nv_ + r0 + i] = az[i];
     }
     if (!plain_) combine_rows(r0, r0 + m);
+  }
+
+  /// For the rows [r0, r1): S_t += the changed columns of term t times their ΔK (cols[t], coef[t]), and
+  /// V = Σ_t M_t S_t, in blocks of rows whose sums stay in registers between the two.
+  void update_rows(const std::vector<std::vector<long>>& cols, const std::vector<std::vector<double>>& coef, long r0,
+                   long r1) {
+    constexpr long B = 512;
+    for (long b0 = r0; b0 < r1; b0 += B) {
+      const long m = std::min(B, r1 - b0);
+      alignas(64) double vx[B] = {}, vy[B] = {}, vz[B] = {};
+      for (size_t t = 0; t < terms_.size(); ++t) {
+        double* __restrict sx = S_.data() + 3 * static_cast<long>(t) * nv_ + b0;
+        double* __restrict sy = sx + nv_;
+        double* __restrict sz = sy + nv_;
+        const long nt = static_cast<long>(cols[t].size());
+        for (long k = 0; k < nt; ++k) {
+          const float* __restrict w = cols_.data() + cols[t][static_cast<size_t>(k)] * nv_ + b0;
+          const double cx = coef[t][static_cast<size_t>(3 * k)], cy = coef[t][static_cast<size_t>(3 * k + 1)],
+                       cz = coef[t][static_cast<size_t>(3 * k + 2)];
+#pragma omp simd
+          for (long i = 0; i < m; ++i) {
+            const double v = static_cast<double>(w[i]);
+            sx[i] += v * cx;
+            sy[i] += v * cy;
+            sz[i] += v * cz;
+          }
+        }
+        const Eigen::Matrix3d& M = terms_[t].M;
+#pragma omp simd
+        for (long i = 0; i < m; ++i) {
+          vx[i] += M(0, 0) * sx[i] + M(0, 1) * sy[i] + M(0, 2) * sz[i];
+          vy[i] += M(1, 0) * sx[i] + M(1, 1) * sy[i] + M(1, 2) * sz[i];
+          vz[i] += M(2, 0) * sx[i] + M(2, 1) * sy[i] + M(2, 2) * sz[i];
+        }
+      }
+      double* X = V_.data() + b0;
+      for (long i = 0; i < m; ++i) X[i] = vx[i], X[nv_ + i] = vy[i], X[2 * nv_ + i] = vz[i];
+    }
   }
 
   /// V(r, :) = Σ_t M_t S_t(r, :) for the rows [r0, r1).
