@@ -32,8 +32,7 @@ glm::dvec3 Camera::eye() const { return target - distance * forward(); }
 
 glm::dmat4 Camera::view_matrix() const {
   const glm::dmat4 R = glm::mat4_cast(glm::conjugate(rotation));
-  return glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -distance)) * R *
-         glm::translate(glm::dmat4(1.0), -target);
+  return glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -distance)) * R * glm::translate(glm::dmat4(1.0), -target);
 }
 
 double Camera::far_plane() const {

@@ -180,8 +180,9 @@ void Canvas::draw(const Camera& camera, const RenderOptions& o, const Viewport& 
 }
 
 Image Canvas::render_image(const Camera& camera, const RenderOptions& options, int width, int height) {
-  return render_offscreen(width, height, options.transparent_background,
-                          [&] { draw(camera, options, Viewport{0, 0, width, height}); });
+  return render_offscreen(width, height, options.transparent_background, [&] {
+    draw(camera, options, Viewport{0, 0, width, height});
+  });
 }
 
 }  // namespace cagelab::render

@@ -39,7 +39,8 @@ class Canvas {
 
   /// New cage (#C×3, #CF×3).
   /// The cage's quads (#Q×4, Mesh::Q), when given, are drawn without the diagonals of their triangles.
-  void set_cage(const Eigen::MatrixXd& C, const Eigen::MatrixXi& CF, const Eigen::MatrixXi& quads = Eigen::MatrixXi(0, 4));
+  void set_cage(const Eigen::MatrixXd& C, const Eigen::MatrixXi& CF,
+                const Eigen::MatrixXi& quads = Eigen::MatrixXi(0, 4));
   /// New cage vertex positions (same #C): the wireframe and the spheres follow.
   void update_cage(const Eigen::MatrixXd& C);
   /// One flag per cage vertex (size #C): selected handles are drawn in the selected colour.
@@ -60,9 +61,8 @@ class Canvas {
   ShaderProgram mesh_program_, mesh_values_program_, line_program_, sphere_program_;
 
   VertexArray character_vao_, character_edges_vao_;
-  Buffer character_positions_{GL_ARRAY_BUFFER}, character_normals_{GL_ARRAY_BUFFER},
-      character_values_{GL_ARRAY_BUFFER}, character_triangles_{GL_ELEMENT_ARRAY_BUFFER},
-      character_edges_{GL_ELEMENT_ARRAY_BUFFER};
+  Buffer character_positions_{GL_ARRAY_BUFFER}, character_normals_{GL_ARRAY_BUFFER}, character_values_{GL_ARRAY_BUFFER},
+      character_triangles_{GL_ELEMENT_ARRAY_BUFFER}, character_edges_{GL_ELEMENT_ARRAY_BUFFER};
   std::vector<float> positions_, normals_;
   std::vector<std::uint32_t> triangles_;
   GLsizei character_index_count_ = 0, character_edge_index_count_ = 0;

@@ -49,7 +49,9 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 }
 }  // namespace
 
-std::vector<std::uint32_t> unique_edges(const std::vector<std::uint32_t>& T) { return unique_edges(T, Eigen::MatrixXi(0, 4)); }
+std::vector<std::uint32_t> unique_edges(const std::vector<std::uint32_t>& T) {
+  return unique_edges(T, Eigen::MatrixXi(0, 4));
+}
 
 std::vector<std::uint32_t> unique_edges(const std::vector<std::uint32_t>& T, const Eigen::MatrixXi& quads) {
   std::vector<std::uint64_t> hidden;
@@ -78,9 +80,10 @@ std::vector<std::uint32_t> unique_edges(const std::vector<std::uint32_t>& T, con
 
 void icosphere(int level, std::vector<float>& P, std::vector<std::uint32_t>& T) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
-  P = {-1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t, 0, 1};
-  T = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-       3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+  P = {-1, t,  0,  1, t, 0,  -1, -t, 0,  1, -t, 0, 0,  -1, t,  0,  1, t,
+       0,  -1, -t, 0, 1, -t, t,  0,  -1, t, 0,  1, -t, 0,  -1, -t, 0, 1};
+  T = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4,  11, 10, 2,  10, 7, 6, 7, 1, 8,
+       3, 9,  4, 3, 4, 2, 3, 2, 6, 3, 6, 8,  3, 8,  9,  4, 9, 5, 2, 4,  11, 6,  2,  10, 8,  6, 7, 9, 8, 1};
   auto normalise = [&](size_t i) {
     float* p = &P[3 * i];
     const float l = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);

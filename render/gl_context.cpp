@@ -31,7 +31,8 @@ bool init_glfw(std::string& error) {
   if (initialised) return true;
   glfwSetErrorCallback(record_glfw_error);
   if (!glfwInit()) {
-    error = "cannot open a window: " + (last_glfw_error.empty() ? std::string("GLFW failed to start") : last_glfw_error);
+    error =
+        "cannot open a window: " + (last_glfw_error.empty() ? std::string("GLFW failed to start") : last_glfw_error);
     return false;
   }
   initialised = true;

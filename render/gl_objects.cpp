@@ -185,12 +185,23 @@ std::string gl_error_text() {
     if (e == GL_NO_ERROR) break;
     if (!first.empty()) continue;
     switch (e) {
-      case GL_INVALID_ENUM: first = "GL_INVALID_ENUM"; break;
-      case GL_INVALID_VALUE: first = "GL_INVALID_VALUE"; break;
-      case GL_INVALID_OPERATION: first = "GL_INVALID_OPERATION"; break;
-      case GL_OUT_OF_MEMORY: first = "GL_OUT_OF_MEMORY"; break;
-      case GL_INVALID_FRAMEBUFFER_OPERATION: first = "GL_INVALID_FRAMEBUFFER_OPERATION"; break;
-      default: first = "GL error " + std::to_string(e);
+      case GL_INVALID_ENUM:
+        first = "GL_INVALID_ENUM";
+        break;
+      case GL_INVALID_VALUE:
+        first = "GL_INVALID_VALUE";
+        break;
+      case GL_INVALID_OPERATION:
+        first = "GL_INVALID_OPERATION";
+        break;
+      case GL_OUT_OF_MEMORY:
+        first = "GL_OUT_OF_MEMORY";
+        break;
+      case GL_INVALID_FRAMEBUFFER_OPERATION:
+        first = "GL_INVALID_FRAMEBUFFER_OPERATION";
+        break;
+      default:
+        first = "GL error " + std::to_string(e);
     }
   }
   return first;

@@ -21,8 +21,7 @@ Status write_png(const std::string& path, const Image& image) {
   if (image.empty() || image.rgba.size() != static_cast<size_t>(image.width) * image.height * 4)
     return Status::error(path + ": nothing to write (empty image)");
   std::string bytes;
-  if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4, image.rgba.data(),
-                              image.width * 4))
+  if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4, image.rgba.data(), image.width * 4))
     return Status::error(path + ": PNG encoding failed");
   return write_file_atomically(path, bytes);
 }

@@ -3,15 +3,15 @@
 namespace cagelab::render::shaders {
 
 // The jet map (blue 0 -> cyan -> green -> yellow -> red 1) is the same function as colormap.h's jet().
-#define CAGELAB_GLSL_LIGHTING                                                     \
-  "vec3 light(vec3 base, vec3 n, vec3 p) {\n"                                     \
-  "  vec3 v = normalize(-p);\n"                                                   \
-  "  if (dot(n, v) < 0.0) n = -n;\n"                                              \
-  "  vec3 l = normalize(v + vec3(-0.25, 0.35, 0.0));\n"                           \
-  "  float diffuse = max(dot(n, l), 0.0);\n"                                      \
-  "  vec3 h = normalize(l + v);\n"                                                \
-  "  float spec = pow(max(dot(n, h), 0.0), 48.0);\n"                              \
-  "  return base * (0.28 + 0.72 * diffuse) + vec3(0.12 * spec);\n"                \
+#define CAGELAB_GLSL_LIGHTING                                      \
+  "vec3 light(vec3 base, vec3 n, vec3 p) {\n"                      \
+  "  vec3 v = normalize(-p);\n"                                    \
+  "  if (dot(n, v) < 0.0) n = -n;\n"                               \
+  "  vec3 l = normalize(v + vec3(-0.25, 0.35, 0.0));\n"            \
+  "  float diffuse = max(dot(n, l), 0.0);\n"                       \
+  "  vec3 h = normalize(l + v);\n"                                 \
+  "  float spec = pow(max(dot(n, h), 0.0), 48.0);\n"               \
+  "  return base * (0.28 + 0.72 * diffuse) + vec3(0.12 * spec);\n" \
   "}\n"
 
 std::string with_values(const char* source) {
@@ -42,41 +42,41 @@ void main() {
 }
 )";
 
-const char* const mesh_fragment = "#version 330 core\n"
-  "in vec3 v_position;\n"
-  "in vec3 v_normal;\n"
-  "#ifdef SHOW_VALUES\n"
-  "in float v_value;  // colour by v_value on the jet map\n"
-  "#endif\n"
-  "uniform int u_shading;        // 0 none, 1 flat, 2 smooth\n"
-  "uniform int u_show_negative;  // 1: negative values in u_negative_colour\n"
-  "uniform float u_value_scale;  // values are multiplied by this before the map\n"
-  "uniform vec3 u_colour;\n"
-  "uniform vec3 u_negative_colour;\n"
-  "out vec4 frag_colour;\n"
-  "vec3 jet(float t) {\n"
-  "  t = clamp(t, 0.0, 1.0);\n"
-  "  return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);\n"
-  "}\n"
-  CAGELAB_GLSL_LIGHTING
-  "void main() {\n"
-  "  vec3 base = u_colour;\n"
-  "#ifdef SHOW_VALUES\n"
-  "  float t = v_value * u_value_scale;\n"
-  "  if (u_show_negative == 1 && v_value < -1e-4)\n"
-  "    base = mix(vec3(0.85), u_negative_colour, clamp(0.35 + 0.65 * (-t) * 4.0, 0.0, 1.0));\n"
-  "  else\n"
-  "    base = jet(t);\n"
-  "#endif\n"
-  "  vec3 c = base;\n"
-  "  if (u_shading == 1) {\n"
-  "    vec3 n = normalize(cross(dFdx(v_position), dFdy(v_position)));\n"
-  "    c = light(base, n, v_position);\n"
-  "  } else if (u_shading == 2) {\n"
-  "    c = light(base, normalize(v_normal), v_position);\n"
-  "  }\n"
-  "  frag_colour = vec4(c, 1.0);\n"
-  "}\n";
+const char* const mesh_fragment =
+    "#version 330 core\n"
+    "in vec3 v_position;\n"
+    "in vec3 v_normal;\n"
+    "#ifdef SHOW_VALUES\n"
+    "in float v_value;  // colour by v_value on the jet map\n"
+    "#endif\n"
+    "uniform int u_shading;        // 0 none, 1 flat, 2 smooth\n"
+    "uniform int u_show_negative;  // 1: negative values in u_negative_colour\n"
+    "uniform float u_value_scale;  // values are multiplied by this before the map\n"
+    "uniform vec3 u_colour;\n"
+    "uniform vec3 u_negative_colour;\n"
+    "out vec4 frag_colour;\n"
+    "vec3 jet(float t) {\n"
+    "  t = clamp(t, 0.0, 1.0);\n"
+    "  return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);\n"
+    "}\n" CAGELAB_GLSL_LIGHTING
+    "void main() {\n"
+    "  vec3 base = u_colour;\n"
+    "#ifdef SHOW_VALUES\n"
+    "  float t = v_value * u_value_scale;\n"
+    "  if (u_show_negative == 1 && v_value < -1e-4)\n"
+    "    base = mix(vec3(0.85), u_negative_colour, clamp(0.35 + 0.65 * (-t) * 4.0, 0.0, 1.0));\n"
+    "  else\n"
+    "    base = jet(t);\n"
+    "#endif\n"
+    "  vec3 c = base;\n"
+    "  if (u_shading == 1) {\n"
+    "    vec3 n = normalize(cross(dFdx(v_position), dFdy(v_position)));\n"
+    "    c = light(base, n, v_position);\n"
+    "  } else if (u_shading == 2) {\n"
+    "    c = light(base, normalize(v_normal), v_position);\n"
+    "  }\n"
+    "  frag_colour = vec4(c, 1.0);\n"
+    "}\n";
 
 const char* const line_vertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
@@ -115,18 +115,18 @@ void main() {
 }
 )";
 
-const char* const sphere_fragment = "#version 330 core\n"
-  "in vec3 v_position;\n"
-  "in vec3 v_normal;\n"
-  "flat in float v_selected;\n"
-  "uniform vec3 u_selected_colour;\n"
-  "uniform vec3 u_colour;\n"
-  "out vec4 frag_colour;\n"
-  CAGELAB_GLSL_LIGHTING
-  "void main() {\n"
-  "  vec3 base = v_selected > 0.5 ? u_selected_colour : u_colour;\n"
-  "  frag_colour = vec4(light(base, normalize(v_normal), v_position), 1.0);\n"
-  "}\n";
+const char* const sphere_fragment =
+    "#version 330 core\n"
+    "in vec3 v_position;\n"
+    "in vec3 v_normal;\n"
+    "flat in float v_selected;\n"
+    "uniform vec3 u_selected_colour;\n"
+    "uniform vec3 u_colour;\n"
+    "out vec4 frag_colour;\n" CAGELAB_GLSL_LIGHTING
+    "void main() {\n"
+    "  vec3 base = v_selected > 0.5 ? u_selected_colour : u_colour;\n"
+    "  frag_colour = vec4(light(base, normalize(v_normal), v_position), 1.0);\n"
+    "}\n";
 
 #undef CAGELAB_GLSL_LIGHTING
 

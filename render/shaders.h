@@ -9,8 +9,8 @@ namespace cagelab::render::shaders {
 /// plain one carries no value (one interpolant less for every triangle).
 std::string with_values(const char* source);
 
-/// The character: positions, normals and, with SHOW_VALUES, one scalar (the weight view) per vertex. Shading none / flat
-/// (screen-space derivatives of the view position) / smooth (vertex normals), lit by a headlight.
+/// The character: positions, normals and, with SHOW_VALUES, one scalar (the weight view) per vertex. Shading none /
+/// flat (screen-space derivatives of the view position) / smooth (vertex normals), lit by a headlight.
 extern const char* const mesh_vertex;
 extern const char* const mesh_fragment;
 

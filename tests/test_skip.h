@@ -18,10 +18,10 @@ void skip_test_case(const std::string& reason);
 }  // namespace cagelab_test
 
 /// Skips the rest of the running test case; `message` is streamed like Catch's INFO.
-#define CAGELAB_SKIP(message)                                  \
-  do {                                                         \
-    std::ostringstream cagelab_skip_reason_;                   \
-    cagelab_skip_reason_ << message;                           \
+#define CAGELAB_SKIP(message)                                 \
+  do {                                                        \
+    std::ostringstream cagelab_skip_reason_;                  \
+    cagelab_skip_reason_ << message;                          \
     cagelab_test::skip_test_case(cagelab_skip_reason_.str()); \
-    return;                                                    \
+    return;                                                   \
   } while (0)

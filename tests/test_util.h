@@ -102,8 +102,8 @@ class PrivateTmpfs {
 }  // namespace cagelab_test
 
 /// Skips the rest of a test case, with a message, when ../shared/data is absent.
-#define CAGELAB_REQUIRE_SHARED_DATA()                                                                 \
-  do {                                                                                                \
-    if (!cagelab_test::have_shared_data())                                                            \
-      CAGELAB_SKIP(CAGELAB_SHARED_DATA << " is absent (research datasets not present)");              \
+#define CAGELAB_REQUIRE_SHARED_DATA()                                                    \
+  do {                                                                                   \
+    if (!cagelab_test::have_shared_data())                                               \
+      CAGELAB_SKIP(CAGELAB_SHARED_DATA << " is absent (research datasets not present)"); \
   } while (0)

@@ -681,7 +681,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   app.add_option("--only", only,
                  "Run only these parts: binds (every type, and the cage check), grids (the grid types on the "
-                 "--grids), streaming (mesh and weights files, one-pose commands), cage (generation), fit (posing by the character); default: all")
+                 "--grids), streaming (mesh and weights files, one-pose commands), cage (generation), fit (posing by "
+                 "the character); default: all")
       ->check(CLI::IsMember({"binds", "grids", "streaming", "cage", "fit"}));
   app.add_option("--grids", grids, "Grids of the grid types' section (default 32,64,128; 16,32 with --quick)")
       ->delimiter(',')

@@ -37,7 +37,8 @@ void append_ellipsoid(Mesh& m, long n, const Eigen::Vector3d& radii, const Eigen
       m.F.row(f++) << id(i, j), id(i + 1, j), id(i + 1, j + 1);
       m.F.row(f++) << id(i, j), id(i + 1, j + 1), id(i, j + 1);
     }
-  for (int j = 0; j < segments; ++j) m.F.row(f++) << static_cast<int>(v0 + nv - 1), id(rings - 1, j + 1), id(rings - 1, j);
+  for (int j = 0; j < segments; ++j)
+    m.F.row(f++) << static_cast<int>(v0 + nv - 1), id(rings - 1, j + 1), id(rings - 1, j);
   m.F.conservativeResize(f, 3);
 }
 
@@ -72,13 +73,15 @@ void bench_cage_generation(int threads, bool quick) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double peak = reset ? peak_memory_mb() : -1;
     const double target = n >= 200000 ? 15.0 : n >= 50000 ? 5.0 : 0.0;
-    std::printf("  %7ld vertices: %s in %.2f s (voxelise %.2f, close %.2f, surface %.2f [%ld vertices], simplify %.2f, "
-                "fit %.2f, check %.2f), peak memory %.0f MB",
-                static_cast<long>(animal.V.rows()), s ? (std::to_string(cage.V.rows()) + " vertices").c_str() : "FAILED",
-                wall, st.voxelise_seconds, st.close_seconds, st.extract_seconds, st.surface_vertices, st.simplify_seconds,
-                st.fit_seconds, st.check_seconds, peak);
+    std::printf(
+        "  %7ld vertices: %s in %.2f s (voxelise %.2f, close %.2f, surface %.2f [%ld vertices], simplify %.2f, "
+        "fit %.2f, check %.2f), peak memory %.0f MB",
+        static_cast<long>(animal.V.rows()), s ? (std::to_string(cage.V.rows()) + " vertices").c_str() : "FAILED", wall,
+        st.voxelise_seconds, st.close_seconds, st.extract_seconds, st.surface_vertices, st.simplify_seconds,
+        st.fit_seconds, st.check_seconds, peak);
     if (s)
-      std::printf(", clearance %.2f%%, mean distance %.2f%% of the diagonal", 100 * st.validity.clearance / st.validity.diagonal,
+      std::printf(", clearance %.2f%%, mean distance %.2f%% of the diagonal",
+                  100 * st.validity.clearance / st.validity.diagonal,
                   100 * st.validity.mean_distance / st.validity.diagonal);
     else
       std::printf(": %s", s.message.c_str());

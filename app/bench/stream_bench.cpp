@@ -56,8 +56,6 @@ double stream_cpu_seconds() {
   return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-
-
 /// A closed-ish surface of about `n` vertices (a grid of rings) with coordinates at full precision:
 /// the kind of text a scanned character is.
 Mesh stream_bench_surface(long n) {
@@ -120,7 +118,8 @@ void bench_mesh_files(const std::filesystem::path& dir, bool quick) {
     print_rate("write", Rate{mb, w.wall, w.cpu});
     std::printf("; ");
     print_rate("read", r);
-    std::printf("%s [read >= 200 MB/s: %s]\n", same ? "" : " READ BACK DIFFERENT", r.wall > 0 && mb / r.wall >= 200 ? "PASS" : "MISS");
+    std::printf("%s [read >= 200 MB/s: %s]\n", same ? "" : " READ BACK DIFFERENT",
+                r.wall > 0 && mb / r.wall >= 200 ? "PASS" : "MISS");
   }
 }
 

@@ -15,8 +15,7 @@ bool reset_peak_memory();
 double peak_memory_mb();
 
 /// Runs a measurement in a fresh child process and returns its two numbers (false when it failed).
-using ChildRunner =
-    std::function<bool(const std::function<bool(double& a, double& b)>& measure, double& a, double& b)>;
+using ChildRunner = std::function<bool(const std::function<bool(double& a, double& b)>& measure, double& a, double& b)>;
 
 /// Prints the rows. The files are generated in a temporary folder and removed; `quick` shrinks them
 /// (a few MB). The deformation uses Green coordinates of `character` in `cage` on `threads` threads,

@@ -49,7 +49,9 @@ std::string number(double x, int digits) {
 std::vector<std::string> cells(const CompareRow& r, int digits) {
   std::vector<std::string> c = {coord_kind_name(r.kind)};
   for (const ComparisonNumber& n : comparison_numbers(r))
-    c.push_back(!n.present ? "" : n.integer ? std::to_string(static_cast<long long>(n.value)) : number(n.value, digits));
+    c.push_back(!n.present  ? ""
+                : n.integer ? std::to_string(static_cast<long long>(n.value))
+                            : number(n.value, digits));
   for (const ComparisonGuarantee& g : comparison_guarantees(r.kind)) c.push_back(holds_word(g.holds));
   return c;
 }
@@ -165,7 +167,8 @@ void add_compare_command(CLI::App& cli, CommandRunner& run) {
   BindOptionsSpec spec;
   spec.weights = false;
   add_bind_options(c, a->bind, spec);
-  c->get_option("--coords")->description("Comma-separated coordinate types (" + coord_tokens("", ", ") + ") or all (default)");
+  c->get_option("--coords")
+      ->description("Comma-separated coordinate types (" + coord_tokens("", ", ") + ") or all (default)");
   c->add_option("--pose", a->pose,
                 "A posed cage (same vertex count and faces as --cage): deformation differences to the first type");
   CLI::Option* csv = c->add_flag("--csv", a->csv, "Print CSV instead of a table");

@@ -37,8 +37,7 @@ int run_coords(const CoordsArgs& a) {
               << "\tlinear_precision=" << holds_word(t.linear_precision)
               << "\tinterpolating=" << holds_word(t.interpolating) << "\tparams=" << (params.empty() ? "-" : params)
               << "\t" << t.reference << "\tquads=" << (t.quads ? "yes" : "no");
-    if (!a.cage.empty())
-      std::cout << "\tcolumns=" << vertex_columns(t.kind, cage) + face_columns(t.kind, cage);
+    if (!a.cage.empty()) std::cout << "\tcolumns=" << vertex_columns(t.kind, cage) + face_columns(t.kind, cage);
     std::cout << "\n";
   }
   return 0;

@@ -34,9 +34,9 @@ Status read_scene_input(const SceneInput& in, Mesh& character, Mesh& cage) {
     SceneChoice choice;
     choice.character = in.fbx_character;
     choice.cage = in.fbx_cage;
-    return import_scene(in.fbx, character, cage, choice,
-                        " (pick them with --fbx-character N --fbx-cage N, numbered as `cagelab info " + in.fbx +
-                            "` lists them)");
+    return import_scene(
+        in.fbx, character, cage, choice,
+        " (pick them with --fbx-character N --fbx-cage N, numbered as `cagelab info " + in.fbx + "` lists them)");
   }
   if (in.fbx_character >= 0 || in.fbx_cage >= 0) return Status::error("--fbx-character and --fbx-cage need --fbx");
   if (in.mesh.empty() || in.cage.empty()) return Status::error("give --mesh and --cage (or --fbx)");
@@ -66,7 +66,8 @@ std::string coord_tokens_of(const CoordParam& p) {
 std::string param_help(const CoordParam& p) {
   std::ostringstream o;
   if (p.choices)
-    o << p.help << " (" << coord_tokens_of(p) << ", default " << coord_param_choice(p, static_cast<int>(p.fallback)) << "; for";
+    o << p.help << " (" << coord_tokens_of(p) << ", default " << coord_param_choice(p, static_cast<int>(p.fallback))
+      << "; for";
   else
     o << p.help << " (" << p.min << "-" << p.max << ", default " << p.fallback << "; for";
   for (const CoordType& t : coord_types())
@@ -157,8 +158,7 @@ Status binding_warnings(const Mesh& character, const Mesh& cage, const std::stri
   return s;
 }
 
-Status compute_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage,
-                           Binding& out) {
+Status compute_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage, Binding& out) {
   // The commands that bind keep the weights for many frames: say so now when they cannot fit.
   const std::string too_big =
       binding_memory_problem(kind, character.vertex_count(), cage.vertex_count(), cage.face_count());

@@ -87,8 +87,7 @@ Status binding_warnings(const Mesh& character, const Mesh& cage, const std::stri
 
 /// Computes the coordinates of `kind` with `in.params` on `in.threads` threads, with progress on stderr
 /// (no warnings about the pair: see binding_warnings).
-Status compute_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage,
-                           Binding& out);
+Status compute_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage, Binding& out);
 
 /// Binds the character to the cage for a command: reads `in.weights` (whose shape must fit the cage;
 /// --coords, when given, names its type), or computes the coordinates of `kind` with `in.params` on

@@ -52,7 +52,8 @@ int run_render(const RenderArgs& a) {
   Interpolation interp = Interpolation::Linear;
   if (!parse_interpolation(a.interpolation, interp))
     return render_failure("--interpolation: '" + a.interpolation + "' (expected linear or smooth)");
-  if (!a.video.empty() && !ffmpeg_available()) return render_failure(a.video + ": ffmpeg is not on PATH (use -o for PNG frames)");
+  if (!a.video.empty() && !ffmpeg_available())
+    return render_failure(a.video + ": ffmpeg is not on PATH (use -o for PNG frames)");
 
   AppState s;
   s.ui.auto_bind = false;
@@ -127,8 +128,8 @@ int run_render(const RenderArgs& a) {
   }
   st = writer.finish();
   if (!st) return render_failure(st.message);
-  std::cout << "rendered " << frames << (frames == 1 ? " frame" : " frames") << " (" << width << "x" << height
-            << ", " << a.fps << " fps) to " << (a.video.empty() ? a.output : a.video) << "\n";
+  std::cout << "rendered " << frames << (frames == 1 ? " frame" : " frames") << " (" << width << "x" << height << ", "
+            << a.fps << " fps) to " << (a.video.empty() ? a.output : a.video) << "\n";
   return 0;
 }
 

@@ -80,7 +80,8 @@ int run_snapshot(const SnapshotOptions& o) {
   const Status parsed = parse_coords_option(o.bind.coords, kind, true);
   if (!parsed) return fail(parsed.message);
   render::Shading shading = render::Shading::Smooth;
-  if (o.shading == "none") shading = render::Shading::None;
+  if (o.shading == "none")
+    shading = render::Shading::None;
   else if (o.shading == "flat")
     shading = render::Shading::Flat;
   else if (o.shading != "smooth")

@@ -10,10 +10,10 @@ namespace cagelab::app {
 
 struct SnapshotOptions {
   SceneInput scene;
-  BindInput bind;              ///< --coords (a type of the table or none), --weights, --grid, --threads
-  std::string pose;            ///< posed cage file (same vertex count as the cage)
-  std::string camera;          ///< camera JSON
-  std::string show_weights;    ///< "i,j,k": weight view of the summed weights of these handles
+  BindInput bind;            ///< --coords (a type of the table or none), --weights, --grid, --threads
+  std::string pose;          ///< posed cage file (same vertex count as the cage)
+  std::string camera;        ///< camera JSON
+  std::string show_weights;  ///< "i,j,k": weight view of the summed weights of these handles
   std::string size = "1280x960";
   std::string output;
   std::string shading = "smooth";  ///< none | flat | smooth

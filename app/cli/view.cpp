@@ -111,7 +111,6 @@ void add_viewer_commands(CLI::App& cli, CommandRunner& run) {
   v->add_option("--pose", view->pose, "Posed cage (same vertex count as the cage) to start from");
   add_window_options(v, *view);
   v->callback([&run, view] { run = [view] { return start_viewer(*view, false); }; });
-
 }
 
 }  // namespace cagelab::app

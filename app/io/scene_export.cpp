@@ -33,7 +33,6 @@ aiMesh* to_ai_mesh(const Mesh& m, const char* name) {
   return a;
 }
 
-
 }  // namespace
 
 Status write_scene_file(const std::string& path, const Mesh& character, const Mesh& cage,

@@ -200,9 +200,9 @@ Status entry_mesh(const EntryBuilder& b, const Eigen::Matrix4d& M, const std::st
   int column = 0;  // finite, but too large to compute with (cagelab/value_limits.h)
   const long big = first_row_beyond(mesh.V, kMaxCoordinate, &column);
   if (big >= 0)
-    return Status::error(path + ": node '" + name + "' " +
-                         too_large_text("vertex " + std::to_string(big + 1) + " coordinate", mesh.V(big, column),
-                                        kMaxCoordinate));
+    return Status::error(
+        path + ": node '" + name + "' " +
+        too_large_text("vertex " + std::to_string(big + 1) + " coordinate", mesh.V(big, column), kMaxCoordinate));
   return Status::success();
 }
 

@@ -50,9 +50,12 @@ struct FlagOption {
   bool RenderOptions::*member;
 };
 constexpr FlagOption kFlagOptions[] = {
-    {"draw_character", &RenderOptions::draw_character}, {"wireframe", &RenderOptions::wireframe},
-    {"show_weights", &RenderOptions::show_weights},     {"show_negative", &RenderOptions::show_negative},
-    {"draw_cage", &RenderOptions::draw_cage},           {"draw_handles", &RenderOptions::draw_handles},
+    {"draw_character", &RenderOptions::draw_character},
+    {"wireframe", &RenderOptions::wireframe},
+    {"show_weights", &RenderOptions::show_weights},
+    {"show_negative", &RenderOptions::show_negative},
+    {"draw_cage", &RenderOptions::draw_cage},
+    {"draw_handles", &RenderOptions::draw_handles},
     {"cull_back_faces", &RenderOptions::cull_back_faces},
 };
 struct ColourOption {
@@ -70,9 +73,12 @@ constexpr ColourOption kColourOptions[] = {
 
 const char* shading_name(render::Shading s) {
   switch (s) {
-    case render::Shading::None: return "none";
-    case render::Shading::Flat: return "flat";
-    default: return "smooth";
+    case render::Shading::None:
+      return "none";
+    case render::Shading::Flat:
+      return "flat";
+    default:
+      return "smooth";
   }
 }
 
@@ -140,7 +146,8 @@ const std::string& text(const json& j, const std::string& where) {
 
 const json& array_of(const json& j, const std::string& where, size_t n) {
   if (!j.is_array()) fail(where, "expected an array");
-  if (n != 0 && j.size() != n) fail(where, "expected " + std::to_string(n) + " values, found " + std::to_string(j.size()));
+  if (n != 0 && j.size() != n)
+    fail(where, "expected " + std::to_string(n) + " values, found " + std::to_string(j.size()));
   return j;
 }
 
@@ -195,7 +202,8 @@ std::string file_path(const json& j, const std::string& where, const std::string
     add(text(j, where), where);
   } else {
     add(text(member(j, where, "path"), key_path(where, "path")), key_path(where, "path"));
-    if (const json* a = optional_member(j, where, "absolute")) add(text(*a, key_path(where, "absolute")), key_path(where, "absolute"));
+    if (const json* a = optional_member(j, where, "absolute"))
+      add(text(*a, key_path(where, "absolute")), key_path(where, "absolute"));
   }
   if (!check_files) return candidates.front();
   for (const std::string& c : candidates) {
@@ -259,11 +267,12 @@ SessionData read_session(const json& j, const std::string& folder, bool check_fi
   const json* version = optional_member(j, "", "cagelab_session");
   if (!version) fail("", "not a CageLab session (no \"cagelab_session\")");
   if (integer_in(*version, "\"cagelab_session\"", 1, 1000000) > kSessionVersion)
-    fail("\"cagelab_session\"", "version " + version->dump() + " is newer than this CageLab reads (" +
-                                    std::to_string(kSessionVersion) + ")");
+    fail("\"cagelab_session\"",
+         "version " + version->dump() + " is newer than this CageLab reads (" + std::to_string(kSessionVersion) + ")");
   SessionData d;
   if (const json* scene = optional_member(j, "", "scene")) {
-    if (j.contains("character") || j.contains("cage")) fail("\"scene\"", "give either a scene or a character and a cage");
+    if (j.contains("character") || j.contains("cage"))
+      fail("\"scene\"", "give either a scene or a character and a cage");
     d.scene_path = file_path(*scene, "\"scene\"", folder, check_files);
     d.scene_character = integer_in(member(*scene, "\"scene\"", "character"), "\"scene\".\"character\"", -1, 1L << 30);
     d.scene_cage = integer_in(member(*scene, "\"scene\"", "cage"), "\"scene\".\"cage\"", -1, 1L << 30);
@@ -281,9 +290,9 @@ SessionData read_session(const json& j, const std::string& folder, bool check_fi
     for (const CoordParam& p : coord_params())
       if (const json* v = optional_member(*params, "\"coord_params\"", p.key)) {
         const std::string where = std::string("\"coord_params\".\"") + p.key + "\"";
-        d.coord_params[p.id] = p.integer ? static_cast<double>(integer_in(*v, where, static_cast<long>(p.min),
-                                                                           static_cast<long>(p.max)))
-                                         : number_in(*v, where, p.min, p.max);
+        d.coord_params[p.id] =
+            p.integer ? static_cast<double>(integer_in(*v, where, static_cast<long>(p.min), static_cast<long>(p.max)))
+                      : number_in(*v, where, p.min, p.max);
       }
   }
 
@@ -371,14 +380,11 @@ std::string session_to_json(const SessionData& d, const std::string& session_fol
   j["pose"] = matrix_rows(d.cage_pose);
   json keys = json::array();
   for (const Keyframe& k : d.keyframes) keys.push_back({{"time", k.time}, {"pose", matrix_rows(k.pose)}});
-  j["animation"] = {{"interpolation", interpolation_name(d.interpolation)},
-                    {"time", d.animation_time},
-                    {"keyframes", keys}};
+  j["animation"] = {
+      {"interpolation", interpolation_name(d.interpolation)}, {"time", d.animation_time}, {"keyframes", keys}};
   const SessionCamera& c = d.camera;
-  j["camera"] = {{"target", c.target},
-                 {"distance", c.distance},
-                 {"rotation", c.rotation},
-                 {"fov_y_degrees", c.fov_y_degrees}};
+  j["camera"] = {
+      {"target", c.target}, {"distance", c.distance}, {"rotation", c.rotation}, {"fov_y_degrees", c.fov_y_degrees}};
   const render::RenderOptions& r = d.view.render;
   json view = {{"shading", shading_name(r.shading)},
                {"cage_colour", r.cage_colour},

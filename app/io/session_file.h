@@ -50,12 +50,12 @@ struct SessionView {
 struct SessionData {
   std::string character_path;  ///< absolute after a read; empty when the session comes from a scene
   std::string cage_path;
-  std::string scene_path;      ///< a scene file (FBX, glTF, ...) holding both, or empty
-  long scene_character = -1;   ///< entry of the scene (-1: the node named Character)
-  long scene_cage = -1;        ///< entry of the scene (-1: the node named Cage)
+  std::string scene_path;     ///< a scene file (FBX, glTF, ...) holding both, or empty
+  long scene_character = -1;  ///< entry of the scene (-1: the node named Character)
+  long scene_cage = -1;       ///< entry of the scene (-1: the node named Cage)
   CoordKind coords = CoordKind::MeanValue;
-  CoordParams coord_params;    ///< the parameters of the coordinate types (the harmonic grid)
-  Eigen::MatrixXd cage_pose;   ///< #C×3
+  CoordParams coord_params;   ///< the parameters of the coordinate types (the harmonic grid)
+  Eigen::MatrixXd cage_pose;  ///< #C×3
   Interpolation interpolation = Interpolation::Linear;
   std::vector<Keyframe> keyframes;  ///< sorted by time, each pose #C×3
   double animation_time = 0.0;

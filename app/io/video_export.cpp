@@ -66,7 +66,8 @@ Status FrameWriter::open_png_sequence(const std::string& folder) {
 
 Status FrameWriter::open_video(const std::string& path, int width, int height, double fps) {
   if (open_) return Status::error("a recording is already open");
-  if (!ffmpeg_available()) return Status::error(path + ": ffmpeg is not on PATH (install it, or record a PNG sequence)");
+  if (!ffmpeg_available())
+    return Status::error(path + ": ffmpeg is not on PATH (install it, or record a PNG sequence)");
   if (width <= 0 || height <= 0 || width % 2 || height % 2)
     return Status::error(path + ": the video size must be even (yuv420p), got " + std::to_string(width) + "x" +
                          std::to_string(height));

@@ -14,7 +14,8 @@ namespace {
 void yes_no(const char* what, bool good, const char* good_text, const char* bad_text) {
   ImGui::TextUnformatted(what);
   ImGui::SameLine(ImGui::GetFontSize() * 8.0f);
-  if (good) ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "%s", good_text);
+  if (good)
+    ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "%s", good_text);
   else
     ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.4f, 1), "%s", bad_text);
 }
@@ -46,7 +47,8 @@ void draw_generate_cage(AppState& s) {
   if (ImGui::SliderInt("Voxels##gen", &g.resolution, 0, 512, g.resolution == 0 ? "auto" : "%d"))
     if (g.resolution > 0) g.resolution = std::max(g.resolution, 16);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Voxels on the character's longest side (auto: from the target count); finer keeps thin parts apart");
+    ImGui::SetTooltip(
+        "Voxels on the character's longest side (auto: from the target count); finer keeps thin parts apart");
   if (ImGui::Button("Generate")) start_generate_cage(s);
   ImGui::EndDisabled();
   if (running) {
@@ -77,12 +79,12 @@ void draw_cage_file(AppState& s) {
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.has_cage());
   if (ImGui::Button("Save...")) open_file_dialog(s, FileAction::SaveCage);
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Saves the cage in its current pose");
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Saves the cage in its current pose");
   ImGui::SameLine();
   if (ImGui::Button("Rest pose")) apply(s, ResetPose{});
   ImGui::EndDisabled();
   draw_generate_cage(s);
-
 }
 
 /// The coordinate types (a radio button each, with its state) and the chosen type's parameters.
@@ -130,7 +132,6 @@ void draw_coordinate_choice(AppState& s) {
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("%s (%g-%g)", p.help, p.ui_min, p.ui_max);
   }
-
 }
 
 /// Compute Weights, Compute Several, the running job's progress and Cancel, and the weights files.
@@ -186,7 +187,6 @@ void draw_compute(AppState& s) {
   ImGui::BeginDisabled(!s.scene.binding);
   if (ImGui::Button("Save Weights...")) open_file_dialog(s, FileAction::SaveWeights);
   ImGui::EndDisabled();
-
 }
 
 /// The cage check: closed, manifold, outward (with Flip), degenerate faces, character vertices outside.
@@ -196,7 +196,9 @@ void draw_cage_check(AppState& s) {
   yes_no("Closed", c.closed, "yes", "no: holes");
   yes_no("Manifold", c.manifold, "yes", "no");
   yes_no("Orientation", c.consistently_oriented && c.orientation == CageOrientation::Outward, "outward",
-         !c.consistently_oriented ? "inconsistent" : c.orientation == CageOrientation::Inward ? "inward" : "unknown");
+         !c.consistently_oriented                   ? "inconsistent"
+         : c.orientation == CageOrientation::Inward ? "inward"
+                                                    : "unknown");
   if (c.orientation == CageOrientation::Inward) {
     ImGui::SameLine();
     if (ImGui::SmallButton("Flip")) apply(s, FlipCageOrientation{});
@@ -206,8 +208,8 @@ void draw_cage_check(AppState& s) {
     if (s.scene.vertices_outside < 0) {
       ImGui::TextDisabled("Vertices outside: checking...");
     } else {
-      const std::string t = std::to_string(s.scene.vertices_outside) + " of " +
-                            std::to_string(s.document.character->vertex_count());
+      const std::string t =
+          std::to_string(s.scene.vertices_outside) + " of " + std::to_string(s.document.character->vertex_count());
       yes_no("Outside", s.scene.vertices_outside == 0, "none", t.c_str());
     }
   }

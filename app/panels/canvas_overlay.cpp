@@ -36,7 +36,8 @@ void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
     const float w = std::min(360.0f, hi.x - lo.x - 20.0f);
     const ImVec2 p0(0.5f * (lo.x + hi.x) - 0.5f * w, lo.y + 8), p1(p0.x + w, p0.y + fs + 6);
     dl->AddRectFilled(p0, p1, IM_COL32(20, 20, 24, 200), 3.0f);
-    dl->AddRectFilled(p0, ImVec2(p0.x + w * static_cast<float>(s.ui.worker.progress()), p1.y), IM_COL32(200, 120, 40, 220), 3.0f);
+    dl->AddRectFilled(p0, ImVec2(p0.x + w * static_cast<float>(s.ui.worker.progress()), p1.y),
+                      IM_COL32(200, 120, 40, 220), 3.0f);
     dl->AddText(ImVec2(p0.x + 8, p0.y + 3), IM_COL32(255, 255, 255, 255), t);
   }
 
@@ -44,7 +45,8 @@ void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   if (s.view.render.show_weights && s.scene.binding) {
     const float w = fs * 12.0f;
     const ImVec2 p(hi.x - w - 16.0f, lo.y + 10.0f);
-    dl->AddRectFilled(ImVec2(p.x - 8, p.y - 6), ImVec2(hi.x - 6, p.y + fs * (s.view.render.show_negative ? 3.9f : 2.5f)),
+    dl->AddRectFilled(ImVec2(p.x - 8, p.y - 6),
+                      ImVec2(hi.x - 6, p.y + fs * (s.view.render.show_negative ? 3.9f : 2.5f)),
                       IM_COL32(20, 20, 24, 170), 3.0f);
     draw_weight_legend(s, dl, p, w);
   }

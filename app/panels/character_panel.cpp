@@ -72,7 +72,8 @@ void draw_character_panel(AppState& s) {
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.has_character());
   if (ImGui::Button("Save...")) open_file_dialog(s, FileAction::SaveCharacter);
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Saves the character as shown (deformed)");
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Saves the character as shown (deformed)");
   ImGui::EndDisabled();
 
   ImGui::Checkbox("Draw", &r.draw_character);
@@ -82,9 +83,10 @@ void draw_character_panel(AppState& s) {
   ImGui::ColorEdit3("Colour", r.character_colour.data(), ImGuiColorEditFlags_NoInputs);
   ImGui::Checkbox("Cull back faces", &r.cull_back_faces);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Skips the hidden back faces of a closed, consistently oriented character (faster).\n"
-                      "Turn off to see it from inside, or folded parts of a deformed character.\n"
-                      "Open meshes are always drawn two-sided.");
+    ImGui::SetTooltip(
+        "Skips the hidden back faces of a closed, consistently oriented character (faster).\n"
+        "Turn off to see it from inside, or folded parts of a deformed character.\n"
+        "Open meshes are always drawn two-sided.");
 
   int shading = r.shading == render::Shading::None ? 0 : r.shading == render::Shading::Flat ? 1 : 2;
   ImGui::TextUnformatted("Shading");
@@ -94,12 +96,14 @@ void draw_character_panel(AppState& s) {
   changed |= ImGui::RadioButton("Flat", &shading, 1);
   ImGui::SameLine();
   changed |= ImGui::RadioButton("Smooth", &shading, 2);
-  if (changed) r.shading = shading == 0 ? render::Shading::None : shading == 1 ? render::Shading::Flat : render::Shading::Smooth;
+  if (changed)
+    r.shading = shading == 0 ? render::Shading::None : shading == 1 ? render::Shading::Flat : render::Shading::Smooth;
 
   ImGui::Checkbox("Show cage weights", &r.show_weights);
   if (r.show_weights) {
     ImGui::Indent();
-    if (!s.scene.binding) ImGui::TextDisabled("No weights yet: Compute Weights");
+    if (!s.scene.binding)
+      ImGui::TextDisabled("No weights yet: Compute Weights");
     else if (selected_handles(s).empty())
       ImGui::TextDisabled("Select handles to see their summed weights");
     ImGui::Checkbox("Negative weights in magenta", &r.show_negative);

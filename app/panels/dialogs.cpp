@@ -33,9 +33,12 @@ std::string stem_with(const std::string& path, const std::string& suffix) {
 
 const char* pending_verb(const PendingAction& a) {
   switch (a.kind) {
-    case PendingAction::Kind::Quit: return "closing";
-    case PendingAction::Kind::New: return "starting a new session";
-    default: return "opening another file";
+    case PendingAction::Kind::Quit:
+      return "closing";
+    case PendingAction::Kind::New:
+      return "starting a new session";
+    default:
+      return "opening another file";
   }
 }
 
@@ -46,8 +49,8 @@ void draw_session_modals(AppState& s) {
   const bool asking = s.session.pending.kind != PendingAction::Kind::None && !s.session.continue_after_save;
   if (asking && !other_modal && !ImGui::IsPopupOpen("Unsaved changes")) ImGui::OpenPopup("Unsaved changes");
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    const std::string name =
-        s.session.path.empty() ? std::string("this untitled session") : std::filesystem::path(s.session.path).filename().string();
+    const std::string name = s.session.path.empty() ? std::string("this untitled session")
+                                                    : std::filesystem::path(s.session.path).filename().string();
     ImGui::Text("Save the changes to %s before %s?", name.c_str(), pending_verb(s.session.pending));
     ImGui::TextDisabled("Your changes are lost if you don't save them.");
     const ImVec2 button(ImGui::GetFontSize() * 8.0f, 0);
@@ -89,8 +92,12 @@ void open_file_dialog(AppState& s, FileAction action) {
   using K = FileBrowser::Kind;
   const Document& d = s.document;
   switch (action) {
-    case FileAction::OpenCharacter: b.open("Open a character", K::OpenFile, start_folder(s, d.character_path), mesh_filters()); break;
-    case FileAction::OpenCage: b.open("Open a cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters()); break;
+    case FileAction::OpenCharacter:
+      b.open("Open a character", K::OpenFile, start_folder(s, d.character_path), mesh_filters());
+      break;
+    case FileAction::OpenCage:
+      b.open("Open a cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters());
+      break;
     case FileAction::OpenSecondCage:
       b.open("Open a second cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters());
       break;
@@ -99,18 +106,31 @@ void open_file_dialog(AppState& s, FileAction action) {
              stem_with(d.character_path, "_posed.obj"));
       break;
     case FileAction::SaveCage:
-      b.open("Save the cage", K::SaveFile, start_folder(s, d.cage_path), mesh_filters(), stem_with(d.cage_path, "_posed.obj"));
+      b.open("Save the cage", K::SaveFile, start_folder(s, d.cage_path), mesh_filters(),
+             stem_with(d.cage_path, "_posed.obj"));
       break;
-    case FileAction::LoadWeights: b.open("Load weights", K::OpenFile, start_folder(s, d.cage_path), weights_filters()); break;
+    case FileAction::LoadWeights:
+      b.open("Load weights", K::OpenFile, start_folder(s, d.cage_path), weights_filters());
+      break;
     case FileAction::SaveWeights:
       b.open("Save weights", K::SaveFile, start_folder(s, d.cage_path), weights_filters(),
              stem_with(d.cage_path, std::string("_") + coord_kind_name(d.coords) + "_weights.txt"));
       break;
-    case FileAction::LoadCamera: b.open("Load a camera", K::OpenFile, b.folder(), camera_filters()); break;
-    case FileAction::SaveCamera: b.open("Save the camera", K::SaveFile, b.folder(), camera_filters(), "camera.json"); break;
-    case FileAction::OpenScene: b.open("Open a scene", K::OpenFile, b.folder(), scene_filters()); break;
-    case FileAction::LoadPose: b.open("Load a posed cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters()); break;
-    case FileAction::SnapshotFolder: b.open("Snapshot folder", K::ChooseFolder, s.ui.snapshot.folder, {}); break;
+    case FileAction::LoadCamera:
+      b.open("Load a camera", K::OpenFile, b.folder(), camera_filters());
+      break;
+    case FileAction::SaveCamera:
+      b.open("Save the camera", K::SaveFile, b.folder(), camera_filters(), "camera.json");
+      break;
+    case FileAction::OpenScene:
+      b.open("Open a scene", K::OpenFile, b.folder(), scene_filters());
+      break;
+    case FileAction::LoadPose:
+      b.open("Load a posed cage", K::OpenFile, start_folder(s, d.cage_path), mesh_filters());
+      break;
+    case FileAction::SnapshotFolder:
+      b.open("Snapshot folder", K::ChooseFolder, s.ui.snapshot.folder, {});
+      break;
     case FileAction::LoadAnimation:
       b.open("Load an animation", K::OpenFile, start_folder(s, s.animation.path), animation_filters());
       break;
@@ -123,38 +143,70 @@ void open_file_dialog(AppState& s, FileAction action) {
       b.open("Open a session", K::OpenFile, start_folder(s, s.session.path), session_filters());
       break;
     case FileAction::SaveSession:
-      b.open("Save the session", K::SaveFile, start_folder(s, s.session.path.empty() ? d.character_path : s.session.path),
-             session_filters(),
+      b.open("Save the session", K::SaveFile,
+             start_folder(s, s.session.path.empty() ? d.character_path : s.session.path), session_filters(),
              s.session.path.empty() ? stem_with(d.character_path, ".cagelab")
                                     : std::filesystem::path(s.session.path).filename().string());
       break;
-    case FileAction::None: return;
+    case FileAction::None:
+      return;
   }
   s.ui.browser_action = action;
 }
 
 void run_file_action(AppState& s, FileAction action, const std::string& path) {
   switch (action) {
-    case FileAction::OpenCharacter: load_character(s, path); break;
-    case FileAction::OpenCage: load_cage(s, path); break;
-    case FileAction::OpenSecondCage: load_second_cage(s, path); break;
-    case FileAction::SaveCharacter: save_character(s, path); break;
-    case FileAction::SaveCage: save_cage(s, path); break;
-    case FileAction::LoadWeights: load_weights(s, path); break;
-    case FileAction::SaveWeights: save_weights(s, path); break;
-    case FileAction::LoadCamera: load_camera(s, path); break;
-    case FileAction::SaveCamera: save_camera(s, path); break;
-    case FileAction::LoadPose: load_pose(s, path); break;
-    case FileAction::SnapshotFolder: s.ui.snapshot.folder = path; break;
-    case FileAction::LoadAnimation: load_animation(s, path); break;
-    case FileAction::SaveAnimation: save_animation(s, path); break;
-    case FileAction::OpenScene: start_scene_read(s, path); break;  // the FBX importer lists its meshes
-    case FileAction::OpenSession: open_session(s, path); break;
+    case FileAction::OpenCharacter:
+      load_character(s, path);
+      break;
+    case FileAction::OpenCage:
+      load_cage(s, path);
+      break;
+    case FileAction::OpenSecondCage:
+      load_second_cage(s, path);
+      break;
+    case FileAction::SaveCharacter:
+      save_character(s, path);
+      break;
+    case FileAction::SaveCage:
+      save_cage(s, path);
+      break;
+    case FileAction::LoadWeights:
+      load_weights(s, path);
+      break;
+    case FileAction::SaveWeights:
+      save_weights(s, path);
+      break;
+    case FileAction::LoadCamera:
+      load_camera(s, path);
+      break;
+    case FileAction::SaveCamera:
+      save_camera(s, path);
+      break;
+    case FileAction::LoadPose:
+      load_pose(s, path);
+      break;
+    case FileAction::SnapshotFolder:
+      s.ui.snapshot.folder = path;
+      break;
+    case FileAction::LoadAnimation:
+      load_animation(s, path);
+      break;
+    case FileAction::SaveAnimation:
+      save_animation(s, path);
+      break;
+    case FileAction::OpenScene:
+      start_scene_read(s, path);
+      break;  // the FBX importer lists its meshes
+    case FileAction::OpenSession:
+      open_session(s, path);
+      break;
     case FileAction::SaveSession:
       // Saved for the "Unsaved changes" question: what was asked about goes ahead.
       if (save_session(s, path) && s.session.continue_after_save) answer_dont_save(s);
       break;
-    case FileAction::None: break;
+    case FileAction::None:
+      break;
   }
 }
 

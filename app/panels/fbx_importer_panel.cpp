@@ -12,7 +12,6 @@ namespace cagelab::app {
 
 namespace {
 
-
 void draw_reading(const AppState& s) {
   const double t = scene_read_seconds(s);
   static const char spinner[] = "|/-\\";

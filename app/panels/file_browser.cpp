@@ -41,8 +41,10 @@ bool draw_file_browser(FileBrowser& b, const std::vector<std::string>& recent_fi
   ImGui::SetNextItemWidth(-1);
   if (ImGui::InputText("##folder", &folder_text, ImGuiInputTextFlags_EnterReturnsTrue)) {
     std::error_code ec;
-    if (fs::is_directory(folder_text, ec)) b.set_folder(folder_text);
-    else b.error_ = folder_text + " is not a folder";
+    if (fs::is_directory(folder_text, ec))
+      b.set_folder(folder_text);
+    else
+      b.error_ = folder_text + " is not a folder";
   }
 
   const float footer = ImGui::GetFrameHeightWithSpacing() * 3.2f;
@@ -77,7 +79,8 @@ bool draw_file_browser(FileBrowser& b, const std::vector<std::string>& recent_fi
     }
     if (is_dir) ImGui::PopStyleColor();
   }
-  if (b.entries_.empty()) ImGui::TextDisabled(b.kind_ == FileBrowser::Kind::ChooseFolder ? "(no sub-folders)" : "(no matching files)");
+  if (b.entries_.empty())
+    ImGui::TextDisabled(b.kind_ == FileBrowser::Kind::ChooseFolder ? "(no sub-folders)" : "(no matching files)");
   ImGui::EndChild();
   if (!enter.empty()) b.set_folder((fs::path(b.folder_) / enter.substr(0, enter.size() - 1)).string());
 
@@ -98,11 +101,14 @@ bool draw_file_browser(FileBrowser& b, const std::vector<std::string>& recent_fi
       }
     ImGui::EndCombo();
   }
-  if (!b.error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", b.error_.c_str());
+  if (!b.error_.empty())
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", b.error_.c_str());
   else
     ImGui::TextDisabled("%s", b.folder_.c_str());
 
-  const char* ok_label = b.kind_ == FileBrowser::Kind::SaveFile ? "Save" : b.kind_ == FileBrowser::Kind::ChooseFolder ? "Choose" : "Open";
+  const char* ok_label = b.kind_ == FileBrowser::Kind::SaveFile       ? "Save"
+                         : b.kind_ == FileBrowser::Kind::ChooseFolder ? "Choose"
+                                                                      : "Open";
   if (ImGui::Button(ok_label, ImVec2(100, 0))) done = b.accept(b.path_text_);
   ImGui::SameLine();
   if (ImGui::Button("Cancel", ImVec2(100, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {

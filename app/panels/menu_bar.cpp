@@ -15,7 +15,8 @@ void draw_menu_bar(AppState& s) {
     if (ImGui::MenuItem("New session", "Ctrl+N")) request(s, {K::New});
     if (ImGui::MenuItem("Open session...")) request(s, {K::OpenDialog, FileAction::OpenSession});
     if (ImGui::MenuItem("Save session", "Ctrl+S", false, has_both)) save_session_or_ask(s);
-    if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S", false, has_both)) open_file_dialog(s, FileAction::SaveSession);
+    if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S", false, has_both))
+      open_file_dialog(s, FileAction::SaveSession);
     ImGui::Separator();
     // What replaces the character or the cage asks about unsaved changes first.
     if (ImGui::MenuItem("Open character...", "Ctrl+O")) request(s, {K::OpenDialog, FileAction::OpenCharacter});

@@ -21,8 +21,9 @@ void draw_tools_panel(AppState& s);  ///< panels/tools_panel.cpp
 void draw_menu_bar(AppState& s);  ///< panels/menu_bar.cpp
 /// The hint line at the bottom of the canvas and the weight legend in its top-right corner; the
 /// rectangle is the canvas in ImGui units.
-void draw_canvas_overlay(AppState& s, ImVec2 canvas_min, ImVec2 canvas_max, Mode effective_mode);  ///< panels/canvas_overlay.cpp
-void draw_help_window(AppState& s);  ///< panels/help_window.cpp: the shortcuts table
+void draw_canvas_overlay(AppState& s, ImVec2 canvas_min, ImVec2 canvas_max,
+                         Mode effective_mode);  ///< panels/canvas_overlay.cpp
+void draw_help_window(AppState& s);             ///< panels/help_window.cpp: the shortcuts table
 /// Modals: messages, the file browser (and the one UiState::dialog_request asks for), the "character or
 /// cage?" question for a dropped mesh.
 void draw_dialogs(AppState& s);  ///< panels/dialogs.cpp

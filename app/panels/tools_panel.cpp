@@ -12,7 +12,8 @@ namespace {
 void mode_button(AppState& s, Mode m, const char* label, const char* key, Mode effective) {
   const bool active = s.ui.mode == m;
   const bool temporary = effective == m && !active;
-  if (active) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.85f, 0.45f, 0.10f, 1.0f));
+  if (active)
+    ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.85f, 0.45f, 0.10f, 1.0f));
   else if (temporary)
     ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.55f, 0.35f, 0.15f, 1.0f));
   char text[64];

@@ -37,8 +37,8 @@ py::array checked_array(const py::handle& obj, const char* name, long rows, long
   const char kind = a.dtype().kind();
   if (a.ndim() != 2 || a.shape(1) != cols || (rows >= 0 && a.shape(0) != rows) ||
       std::string(kinds).find(kind) == std::string::npos)
-    throw py::value_error(std::string(name) + " must be a " + shape + " array of " + what + ", got " +
-                          shape_text(a) + " of dtype " + py::str(a.dtype()).cast<std::string>());
+    throw py::value_error(std::string(name) + " must be a " + shape + " array of " + what + ", got " + shape_text(a) +
+                          " of dtype " + py::str(a.dtype()).cast<std::string>());
   return a;
 }
 
@@ -62,8 +62,7 @@ Eigen::MatrixXi triangles_from_array(const py::handle& obj, const char* name, lo
     for (int k = 0; k < 3; ++k)
       if (I(f, k) < 0 || I(f, k) >= vertex_count)
         throw py::value_error(std::string(name) + " row " + std::to_string(f) + " uses vertex " +
-                              std::to_string(I(f, k)) + " (there are " + std::to_string(vertex_count) +
-                              " vertices)");
+                              std::to_string(I(f, k)) + " (there are " + std::to_string(vertex_count) + " vertices)");
   return I.cast<int>();
 }
 

@@ -15,7 +15,8 @@ Eigen::MatrixXd rest_cage_argument(const py::object& cage) {
 
 Interpolation interpolation_argument(const std::string& name) {
   Interpolation i;
-  if (!parse_interpolation(name, i)) throw py::value_error("interpolation must be 'linear' or 'smooth', not '" + name + "'");
+  if (!parse_interpolation(name, i))
+    throw py::value_error("interpolation must be 'linear' or 'smooth', not '" + name + "'");
   return i;
 }
 
@@ -66,8 +67,7 @@ ValueError for a non-finite t.)")
            "frame_count(fps) -> int: frames from 0 s to the last keyframe inclusive at fps (frame k at k / fps)")
       .def("__repr__", [](const KeyframeTrack& t) {
         return "cagelab.Animation(" + std::to_string(t.size()) + " keyframes, " +
-               std::to_string(t.cage_vertex_count()) + " cage vertices, " + interpolation_name(t.interpolation()) +
-               ")";
+               std::to_string(t.cage_vertex_count()) + " cage vertices, " + interpolation_name(t.interpolation()) + ")";
       });
 
   m.def(

@@ -8,8 +8,8 @@
 
 namespace cagelab::python {
 
-Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out,
-                        const Progress& progress, const BindOptions& options) {
+Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress,
+                        const BindOptions& options) {
   return app::compute_binding(character, cage, kind, out, progress, options);
 }
 
@@ -225,9 +225,8 @@ Writes the weights in the layout of `cagelab weights -o W.txt` (one line per cha
 row, then Psi's for types with face terms) at full precision, atomically. load_weights() reads it
 back bit for bit.)")
       .def("__repr__", [](const Binding& b) {
-        return std::string("cagelab.Binding('") + coord_kind_name(b.kind()) + "', " +
-               std::to_string(b.vertex_count()) + " vertices, " + std::to_string(b.cage_vertex_count()) +
-               " cage vertices)";
+        return std::string("cagelab.Binding('") + coord_kind_name(b.kind()) + "', " + std::to_string(b.vertex_count()) +
+               " vertices, " + std::to_string(b.cage_vertex_count()) + " cage vertices)";
       });
 
   m.def("bind", &bind_from_python, py::arg("character"), py::arg("cage"), py::arg("coords") = "mvc",

@@ -103,8 +103,8 @@ void add_compare_functions(py::module_& m);    // py_compare.cpp
 const Mesh& mesh_argument(const py::handle& obj, const char* name);
 
 /// cagelab::bind (bind.h), compiled once in py_binding.cpp. Call without the GIL.
-Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out,
-                        const Progress& progress, const BindOptions& options);
+Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress,
+                        const BindOptions& options);
 
 /// The kind of a `coords` argument (a token or alias of the table); ValueError listing the tokens.
 CoordKind coord_kind_argument(const std::string& token);

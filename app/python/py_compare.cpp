@@ -12,7 +12,8 @@ std::vector<CoordKind> kinds_argument(const py::object& coords) {
     for (const CoordType& t : coord_types()) kinds.push_back(t.kind);
     return kinds;
   }
-  if (py::isinstance<py::str>(coords)) throw py::value_error("coords must be 'all' or a list of types, e.g. ['mvc', 'green']");
+  if (py::isinstance<py::str>(coords))
+    throw py::value_error("coords must be 'all' or a list of types, e.g. ['mvc', 'green']");
   for (const py::handle& c : coords) {
     const CoordKind k = coord_kind_argument(py::str(c));
     if (std::find(kinds.begin(), kinds.end(), k) != kinds.end())
@@ -26,7 +27,7 @@ std::vector<CoordKind> kinds_argument(const py::object& coords) {
 py::dict row_dict(const CoordComparison& r) {
   py::dict d;
   for (const ComparisonNumber& n : comparison_numbers(r))
-    d[n.key] = !n.present ? py::object(py::none())
+    d[n.key] = !n.present  ? py::object(py::none())
                : n.integer ? py::object(py::int_(static_cast<long long>(n.value)))
                            : py::object(py::float_(n.value));
   py::list profile;
@@ -37,7 +38,8 @@ py::dict row_dict(const CoordComparison& r) {
 }
 
 py::dict compare_from_python(const py::object& character, const py::object& cage, const py::object& coords,
-                             const py::object& pose, int threads, const py::object& progress, const py::kwargs& params) {
+                             const py::object& pose, int threads, const py::object& progress,
+                             const py::kwargs& params) {
   const std::vector<CoordKind> kinds = kinds_argument(coords);
   const BindOptions options = bind_options_argument(threads, params);
   const Mesh ch = mesh_argument(character, "character"), cg = mesh_argument(cage, "cage");

@@ -20,8 +20,8 @@ Mesh make_mesh(const py::object& V, const py::object& F) {
 void set_vertices(Mesh& m, const py::object& V) {
   Eigen::MatrixXd P = points_from_array(V, "V", -1, "n×3");
   if (m.F.size() > 0 && m.F.maxCoeff() >= P.rows())
-    throw py::value_error("V must have at least " + std::to_string(m.F.maxCoeff() + 1) +
-                          " rows (F uses them), got " + std::to_string(P.rows()));
+    throw py::value_error("V must have at least " + std::to_string(m.F.maxCoeff() + 1) + " rows (F uses them), got " +
+                          std::to_string(P.rows()));
   m.V = std::move(P);
 }
 
@@ -57,7 +57,8 @@ py::dict cage_report_dict(const Mesh& cage, const py::object& character, int thr
       n = count_outside(c.V, cage, &outside, threads);
     }
     d["outside"] = n;
-    d["outside_vertices"] = array_from(Eigen::Map<Eigen::VectorXi>(outside.data(), static_cast<Eigen::Index>(outside.size())).eval());
+    d["outside_vertices"] =
+        array_from(Eigen::Map<Eigen::VectorXi>(outside.data(), static_cast<Eigen::Index>(outside.size())).eval());
   }
   return d;
 }
@@ -77,7 +78,8 @@ vertex indices in [0, n) (copied as int32; None: no faces, a point set to bind).
 other shape or dtype, a NaN or infinite coordinate, or an index out of range.)")
       .def_property(
           "V", [](py::object self) { return view_of(self.cast<const Mesh&>().V, self); },
-          [](Mesh& self, const py::object& V) { set_vertices(self, V); }, "n×3 float64 vertex positions (read-only view)")
+          [](Mesh& self, const py::object& V) { set_vertices(self, V); },
+          "n×3 float64 vertex positions (read-only view)")
       .def_property(
           "F", [](py::object self) { return view_of(self.cast<const Mesh&>().F, self); },
           [](Mesh& self, const py::object& F) { set_triangles(self, F); }, "m×3 int32 triangles (read-only view)")

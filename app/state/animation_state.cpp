@@ -485,7 +485,8 @@ void step_animation_job(AppState& s) {
   }
   if (j.kind == AnimationJob::Kind::Gltf) {
     const std::string target = j.target;
-    if (j.cancel) finish_job(s, Status::success(), "glTF export cancelled; " + target + " is unchanged");
+    if (j.cancel)
+      finish_job(s, Status::success(), "glTF export cancelled; " + target + " is unchanged");
     else
       finish_job(s, st, "exported the animation to " + target);
     return;

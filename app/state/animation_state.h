@@ -38,11 +38,11 @@ struct AnimationState {
   double time = 0.0;  ///< playhead, seconds
   bool playing = false;
   bool loop = true;
-  double speed = 1.0;       ///< playback speed factor
-  long selected = -1;       ///< keyframe highlighted in the list
-  double new_key_time = -1;  ///< time for "Add keyframe" (negative: last + 1 s)
+  double speed = 1.0;         ///< playback speed factor
+  long selected = -1;         ///< keyframe highlighted in the list
+  double new_key_time = -1;   ///< time for "Add keyframe" (negative: last + 1 s)
   std::uint64_t gesture = 0;  ///< undo merge id of the running playback / scrub
-  std::string path;         ///< last animation file loaded or saved
+  std::string path;           ///< last animation file loaded or saved
 
   // Export frames (meshes)
   FrameExportOptions export_options;

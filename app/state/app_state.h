@@ -56,7 +56,7 @@ struct CachedBinding {
   std::shared_ptr<const Mesh> cage;
   CoordKind kind = CoordKind::None;
   std::shared_ptr<const Binding> binding;
-  std::string origin;  ///< "computed in 1.2 s" or the weights file it came from
+  std::string origin;    ///< "computed in 1.2 s" or the weights file it came from
   double seconds = 0.0;  ///< bind time (0 for weights read from a file)
 };
 
@@ -70,7 +70,7 @@ struct Scene {
   std::unique_ptr<PosedCharacter> posed;   ///< follows document.cage_pose while `binding` is set
   CageReport cage_report;
   render::FrontFace character_front = render::FrontFace::None;  ///< of document.character, for the canvases
-  std::weak_ptr<const Mesh> character_front_of;                  ///< the character character_front is for
+  std::weak_ptr<const Mesh> character_front_of;                 ///< the character character_front is for
   long vertices_outside = -1;  ///< character vertices outside the rest cage (-1: not checked)
   double cage_diagonal = 0.0;  ///< bounding-box diagonal of the rest cage
 };
@@ -88,9 +88,9 @@ struct Revisions {
 struct ViewState {
   render::Camera camera;
   render::RenderOptions render;
-  double handle_size_percent = 0.5;  ///< sphere radius, % of the cage bounding-box diagonal
-  bool normalise_weights = false;    ///< weight view scaled to the field's maximum
-  bool weight_probe = true;          ///< tooltip with the weight under the mouse
+  double handle_size_percent = 0.5;            ///< sphere radius, % of the cage bounding-box diagonal
+  bool normalise_weights = false;              ///< weight view scaled to the field's maximum
+  bool weight_probe = true;                    ///< tooltip with the weight under the mouse
   std::optional<render::Camera> saved_camera;  ///< the Tools sidebar's one in-memory slot
 };
 
@@ -120,7 +120,7 @@ enum class FileAction {
   LoadAnimation,
   SaveAnimation,
   OpenSession,
-  SaveSession,  ///< Save session as...
+  SaveSession,     ///< Save session as...
   OpenSecondCage,  ///< the comparison view's second cage
 };
 
@@ -137,8 +137,8 @@ struct PendingAction {
 /// The session file and the safety net around it (session.h): the unsaved-changes question,
 /// autosave and recovery.
 struct SessionState {
-  std::string path;        ///< the .cagelab file the document was opened from or saved to ("": untitled)
-  PendingAction pending;   ///< asked about in the "Unsaved changes" modal while kind != None
+  std::string path;                  ///< the .cagelab file the document was opened from or saved to ("": untitled)
+  PendingAction pending;             ///< asked about in the "Unsaved changes" modal while kind != None
   bool continue_after_save = false;  ///< Save chosen for an untitled session: run `pending` once saved
   bool quit_confirmed = false;       ///< the user chose to close with unsaved changes (or saved them)
   bool camera_restored = false;      ///< a session set the camera: the viewer does not frame its character
@@ -157,8 +157,8 @@ struct CanvasDrag {
   Mode mode = Mode::Camera;
   double start_x = 0, start_y = 0;  ///< framebuffer pixels, canvas top-left origin
   double last_x = 0, last_y = 0;
-  bool moved = false;           ///< beyond the click threshold
-  std::uint64_t gesture = 0;    ///< undo merge id of a deformation drag
+  bool moved = false;         ///< beyond the click threshold
+  std::uint64_t gesture = 0;  ///< undo merge id of a deformation drag
 };
 
 struct SnapshotSettings {
@@ -205,9 +205,9 @@ struct UiState {
   // Background binding
   WeightsWorker worker;
   std::vector<CoordKind> worker_kinds;  ///< what the running job computes
-  bool auto_bind = true;  ///< bind in the background after loading a character or a cage
-  std::vector<char> compute_several;  ///< the Cage panel's "Compute Several" choices, by coord_types() row
-  CageGenUi cage_gen;     ///< Generate cage… (cage_gen_state.h)
+  bool auto_bind = true;                ///< bind in the background after loading a character or a cage
+  std::vector<char> compute_several;    ///< the Cage panel's "Compute Several" choices, by coord_types() row
+  CageGenUi cage_gen;                   ///< Generate cage… (cage_gen_state.h)
 
   // Snapshots
   SnapshotSettings snapshot;
@@ -232,11 +232,11 @@ struct AppState {
   Revisions revisions;
   std::vector<CachedBinding> bindings;  ///< most recently used last
   std::vector<UndoEntry> undo_stack, redo_stack;
-  bool dirty = false;                 ///< changed since loaded / saved
+  bool dirty = false;                   ///< changed since loaded / saved
   std::uint64_t document_revision = 0;  ///< bumped by every apply() and keyframe edit
-  AnimationState animation;           ///< keyframes, playhead, exports (animation_state.h)
-  SessionState session;               ///< session file, autosave, recovery (session.h)
-  CompareState compare;               ///< split views and the Metrics window (compare_view.h)
+  AnimationState animation;             ///< keyframes, playhead, exports (animation_state.h)
+  SessionState session;                 ///< session file, autosave, recovery (session.h)
+  CompareState compare;                 ///< split views and the Metrics window (compare_view.h)
 
   AppState() = default;
   AppState(const AppState&) = delete;

@@ -63,8 +63,8 @@ bool start_compute_weights(AppState& s, std::vector<CoordKind> kinds) {
               kinds.end());
   if (kinds.empty()) return false;
   for (CoordKind k : kinds) {  // the posed character keeps two float copies beside the binding
-    const std::string too_big = binding_memory_problem(k, s.document.character->vertex_count(),
-                                                       s.document.cage->vertex_count(), s.document.cage->face_count(), 2.0);
+    const std::string too_big = binding_memory_problem(
+        k, s.document.character->vertex_count(), s.document.cage->vertex_count(), s.document.cage->face_count(), 2.0);
     if (!too_big.empty()) {
       report_error(s, too_big);
       return false;
@@ -101,11 +101,10 @@ void set_coord_param(AppState& s, CoordParamId id, double value) {
     ++s.revisions.character_pose;
     return;
   }
-  s.bindings.erase(std::remove_if(s.bindings.begin(), s.bindings.end(),
-                                  [&](const CachedBinding& b) { return takes(b.kind); }),
-                   s.bindings.end());
-  if (takes(s.document.coords))
-    start_compute_weights(s, {s.document.coords});
+  s.bindings.erase(
+      std::remove_if(s.bindings.begin(), s.bindings.end(), [&](const CachedBinding& b) { return takes(b.kind); }),
+      s.bindings.end());
+  if (takes(s.document.coords)) start_compute_weights(s, {s.document.coords});
 }
 
 void cancel_compute_weights(AppState& s) {
@@ -117,7 +116,8 @@ bool poll_weights(AppState& s) {
   bool changed = false;
   for (BindResult& r : s.ui.worker.take_results()) {
     if (!r.binding) {
-      if (r.status.message == "cancelled") report(s, MessageLevel::Info, "weight computation cancelled");
+      if (r.status.message == "cancelled")
+        report(s, MessageLevel::Info, "weight computation cancelled");
       else
         report_error(s, std::string(coord_kind_label(r.kind)) + " coordinates: " + r.status.message);
       continue;

@@ -81,7 +81,8 @@ bool poll_generate_cage(AppState& s) {
   const std::shared_ptr<const Mesh> character = std::move(g.character);
   g.cage.reset();
   if (!g.status) {
-    if (g.status.message == "cancelled") report(s, MessageLevel::Info, "cage generation cancelled");
+    if (g.status.message == "cancelled")
+      report(s, MessageLevel::Info, "cage generation cancelled");
     else
       report_error(s, "generate a cage: " + g.status.message);
     return false;

@@ -16,10 +16,10 @@ struct AppState;
 
 /// The Generate cage section of the Cage panel and its running job.
 struct CageGenUi {
-  bool open = false;             ///< the section's fields are shown
-  int vertices = 150;            ///< target vertex count
-  float offset_percent = 0.5f;   ///< smallest distance to the character, % of its diagonal
-  int resolution = 0;            ///< voxels on the longest side; 0: chosen from the target
+  bool open = false;            ///< the section's fields are shown
+  int vertices = 150;           ///< target vertex count
+  float offset_percent = 0.5f;  ///< smallest distance to the character, % of its diagonal
+  int resolution = 0;           ///< voxels on the longest side; 0: chosen from the target
   // The running job: its input, and what it writes (read once task.take_finished() says so).
   std::shared_ptr<const Mesh> character;
   std::string character_path;

@@ -411,8 +411,7 @@ bool transform_second_selection(AppState& s, const Eigen::Matrix3d& M) {
 }
 
 void request_compare_bindings(AppState& s, bool all_types) {
-  if (all_types && s.has_character() && s.has_cage())
-    start_compute_weights(s, compare_kinds());
+  if (all_types && s.has_character() && s.has_cage()) start_compute_weights(s, compare_kinds());
   s.compare.bind_requested = true;
 }
 

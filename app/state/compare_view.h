@@ -72,7 +72,7 @@ struct SecondCage {
   std::string path;
   Eigen::MatrixXd pose;  ///< #C×3
   std::vector<std::uint8_t> selected;
-  std::uint64_t revision = 1;  ///< pose or selection changed
+  std::uint64_t revision = 1;                           ///< pose or selection changed
   std::vector<Eigen::MatrixXd> undo_poses, redo_poses;  ///< poses before each drag / rest, newest last
 };
 

@@ -36,8 +36,9 @@ void refresh_scene(AppState& s) {
     sc.cage_diagonal = 0.0;
   }
   if (sc.character_front_of.lock() != s.document.character) {
-    sc.character_front = s.has_character() ? render::character_front_face(s.document.character->V, s.document.character->F)
-                                           : render::FrontFace::None;
+    sc.character_front = s.has_character()
+                             ? render::character_front_face(s.document.character->V, s.document.character->F)
+                             : render::FrontFace::None;
     sc.character_front_of = s.document.character;
   }
   sc.vertices_outside = -1;
@@ -46,7 +47,8 @@ void refresh_scene(AppState& s) {
   ++s.revisions.cage_mesh;
   ++s.revisions.cage_pose;
   ++s.revisions.selection;
-  if (s.has_character()) rebuild_pose(s);
+  if (s.has_character())
+    rebuild_pose(s);
   else {
     sc.binding.reset();
     sc.posed.reset();

@@ -15,8 +15,8 @@ constexpr size_t kMaxUndo = 256;
 
 /// What an executed command changed, so the derived state is updated no more than needed.
 struct Change {
-  bool character = false;  ///< a different character mesh
-  bool cage = false;       ///< a different cage mesh (topology may differ)
+  bool character = false;        ///< a different character mesh
+  bool cage = false;             ///< a different cage mesh (topology may differ)
   bool rest_cage_moved = false;  ///< the rest cage's positions changed (cage editing), same topology
   bool coords = false;
   bool pose_all = false;
@@ -207,7 +207,8 @@ void update_after(AppState& s, const Change& ch) {
   if (ch.pose_all || !ch.moved.empty()) {
     ++s.revisions.cage_pose;
     if (s.scene.posed) {
-      if (ch.pose_all) s.scene.posed->set_pose(s.document.cage_pose);
+      if (ch.pose_all)
+        s.scene.posed->set_pose(s.document.cage_pose);
       else
         s.scene.posed->move_handles(ch.moved, s.document.cage_pose);
       ++s.revisions.character_pose;
@@ -245,9 +246,9 @@ void restore(AppState& s, Document d) {
   const bool track_changed = d.track != s.document.track;
   const bool pose_changed = d.coords != s.document.coords || d.cage_pose.rows() != s.document.cage_pose.rows() ||
                             d.cage_pose.cols() != s.document.cage_pose.cols() || d.cage_pose != s.document.cage_pose;
-  const bool topology_changed =
-      !d.cage || !s.document.cage || d.cage->F.size() != s.document.cage->F.size() ||
-      d.cage->vertex_count() != s.document.cage->vertex_count() || d.cage->F != s.document.cage->F;
+  const bool topology_changed = !d.cage || !s.document.cage || d.cage->F.size() != s.document.cage->F.size() ||
+                                d.cage->vertex_count() != s.document.cage->vertex_count() ||
+                                d.cage->F != s.document.cage->F;
   s.document = std::move(d);
   ++s.document_revision;
   s.dirty = true;

@@ -87,7 +87,8 @@ void FileBrowser::refresh() {
     const std::string name = it->path().filename().string();
     if (!show_hidden_ && !name.empty() && name[0] == '.') continue;
     std::error_code e2;
-    if (it->is_directory(e2)) dirs.push_back(name + "/");
+    if (it->is_directory(e2))
+      dirs.push_back(name + "/");
     else if (kind_ != Kind::ChooseFolder && matches_filter(name))
       files.push_back(name);
   }

@@ -58,11 +58,11 @@ class FileBrowser {
 std::string home_folder();
 
 /// Filters used by the panels.
-std::vector<FileFilter> mesh_filters();     ///< OBJ, OFF, PLY, then all files
-std::vector<FileFilter> weights_filters();  ///< .txt
-std::vector<FileFilter> camera_filters();   ///< .json
-std::vector<FileFilter> scene_filters();    ///< FBX, glTF, GLB, Collada
+std::vector<FileFilter> mesh_filters();       ///< OBJ, OFF, PLY, then all files
+std::vector<FileFilter> weights_filters();    ///< .txt
+std::vector<FileFilter> camera_filters();     ///< .json
+std::vector<FileFilter> scene_filters();      ///< FBX, glTF, GLB, Collada
 std::vector<FileFilter> animation_filters();  ///< CageLab animations (.txt)
-std::vector<FileFilter> session_filters();  ///< .cagelab
+std::vector<FileFilter> session_filters();    ///< .cagelab
 
 }  // namespace cagelab::app

@@ -15,8 +15,8 @@ namespace cagelab::app {
 
 void keep_freed_memory_for_reuse() {
 #if defined(__GLIBC__)
-  mallopt(M_MMAP_MAX, 0);  // large blocks from the heap, where freed ones stay mapped
-  mallopt(M_TRIM_THRESHOLD, -1);          // and are never given back by trimming the heap
+  mallopt(M_MMAP_MAX, 0);         // large blocks from the heap, where freed ones stay mapped
+  mallopt(M_TRIM_THRESHOLD, -1);  // and are never given back by trimming the heap
 #endif
 }
 

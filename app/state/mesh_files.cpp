@@ -54,8 +54,10 @@ void open_file(AppState& s, const std::string& path) {
     return;
   }
   if (!is_mesh_file(path)) {
-    report_error(s, path + ": unknown file type '" + ext +
-                        "' (meshes .obj .off .ply, scenes .fbx .glb .gltf .dae, sessions .cagelab, weights .txt, cameras .json)");
+    report_error(
+        s,
+        path + ": unknown file type '" + ext +
+            "' (meshes .obj .off .ply, scenes .fbx .glb .gltf .dae, sessions .cagelab, weights .txt, cameras .json)");
     return;
   }
   if (!s.has_character()) {
@@ -69,7 +71,8 @@ void open_file(AppState& s, const std::string& path) {
     return;
   }
   if (!s.has_cage()) {
-    if (probe.vertex_count() < s.document.character->vertex_count()) load_cage(s, path);
+    if (probe.vertex_count() < s.document.character->vertex_count())
+      load_cage(s, path);
     else
       load_character(s, path);
     return;
@@ -115,9 +118,9 @@ bool load_cage(AppState& s, const std::string& path) {
     return false;
   }
   add_recent_file(s, path);
-  report(s, MessageLevel::Info,
-         "cage " + file_name(path) + ": " + cage_report_summary(s.scene.cage_report));
-  if (!s.scene.cage_report.ok()) report(s, MessageLevel::Warning, path + ": " + cage_report_summary(s.scene.cage_report));
+  report(s, MessageLevel::Info, "cage " + file_name(path) + ": " + cage_report_summary(s.scene.cage_report));
+  if (!s.scene.cage_report.ok())
+    report(s, MessageLevel::Warning, path + ": " + cage_report_summary(s.scene.cage_report));
   maybe_auto_bind(s);
   return true;
 }
@@ -209,7 +212,8 @@ bool load_weights(AppState& s, const std::string& path) {
   }
   const CoordKind kind = b->kind();
   replace_cached_binding(s, b, file_name(path));
-  if (s.document.coords == kind) rebuild_pose(s);
+  if (s.document.coords == kind)
+    rebuild_pose(s);
   else
     apply(s, SetCoords{kind});
   add_recent_file(s, path);

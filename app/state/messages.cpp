@@ -7,17 +7,22 @@ namespace cagelab::app {
 
 const char* mode_name(Mode m) {
   switch (m) {
-    case Mode::Select: return "Select";
-    case Mode::Deselect: return "Deselect";
-    case Mode::Deform: return "Deform";
-    default: return "Camera";
+    case Mode::Select:
+      return "Select";
+    case Mode::Deselect:
+      return "Deselect";
+    case Mode::Deform:
+      return "Deform";
+    default:
+      return "Camera";
   }
 }
 
 void report(AppState& s, MessageLevel level, const std::string& text) {
   const char* tag = level == MessageLevel::Error ? "error: " : level == MessageLevel::Warning ? "warning: " : "";
   std::cerr << "cagelab: " << tag << text << "\n";
-  if (level == MessageLevel::Info) s.ui.status_line = text;
+  if (level == MessageLevel::Info)
+    s.ui.status_line = text;
   else
     s.ui.messages.push_back({level, text});
 }
@@ -35,11 +40,13 @@ std::string mode_hint(const AppState& s, Mode m) {
       h = "Deselect: click a handle or drag a rectangle to remove handles from the selection";
       break;
     case Mode::Deform:
-      if (s.ui.cage_locked) h = "Deform: the cage is locked (unlock it in Tools)";
+      if (s.ui.cage_locked)
+        h = "Deform: the cage is locked (unlock it in Tools)";
       else if (selected_handles(s).empty())
         h = "Deform: select handles first (hold Shift and click or drag)";
       else
-        h = "Deform: right drag moves the selection, left drag rotates it, wheel scales it; hold X / Y / Z for one axis";
+        h = "Deform: right drag moves the selection, left drag rotates it, wheel scales it; hold X / Y / Z for one "
+            "axis";
       if (s.document.coords == CoordKind::None && !s.ui.cage_locked) h += " (No coords: editing the cage)";
       break;
   }

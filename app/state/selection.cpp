@@ -22,9 +22,15 @@ void select_handles(AppState& s, const std::vector<int>& handles, SelectOp op) {
     if (k < 0 || k >= static_cast<int>(sel.size())) continue;
     auto& f = sel[static_cast<size_t>(k)];
     switch (op) {
-      case SelectOp::Remove: f = 0; break;
-      case SelectOp::Toggle: f = f ? 0 : 1; break;
-      default: f = 1; break;
+      case SelectOp::Remove:
+        f = 0;
+        break;
+      case SelectOp::Toggle:
+        f = f ? 0 : 1;
+        break;
+      default:
+        f = 1;
+        break;
     }
   }
   ++s.revisions.selection;

@@ -32,7 +32,8 @@ bool split_scene_path(const std::string& path, const char* by_name, std::string&
     entry = -1;
     return true;
   }
-  if (tail.empty() || tail.size() > 9 || !std::all_of(tail.begin(), tail.end(), [](char c) { return c >= '0' && c <= '9'; }))
+  if (tail.empty() || tail.size() > 9 ||
+      !std::all_of(tail.begin(), tail.end(), [](char c) { return c >= '0' && c <= '9'; }))
     return false;
   entry = std::stol(tail);
   return true;
@@ -41,7 +42,6 @@ bool split_scene_path(const std::string& path, const char* by_name, std::string&
 std::string scene_entry_path(const std::string& file, long entry, const char* by_name) {
   return file + "#" + (entry < 0 ? std::string(by_name) : std::to_string(entry));
 }
-
 
 }  // namespace
 
@@ -248,7 +248,8 @@ void save_session_or_ask(AppState& s) {
     report_error(s, "nothing to save: open a character and a cage first");
     return;
   }
-  if (s.session.path.empty()) s.ui.dialog_request = FileAction::SaveSession;
+  if (s.session.path.empty())
+    s.ui.dialog_request = FileAction::SaveSession;
   else
     save_session(s, s.session.path);
 }
@@ -271,10 +272,17 @@ void run_pending_action(AppState& s, const PendingAction& a) {
       s.session.quit_confirmed = true;
       s.ui.quit_requested = true;
       break;
-    case PendingAction::Kind::New: new_document(s); break;
-    case PendingAction::Kind::OpenDialog: s.ui.dialog_request = a.dialog; break;
-    case PendingAction::Kind::OpenFile: open_file(s, a.path); break;
-    case PendingAction::Kind::None: break;
+    case PendingAction::Kind::New:
+      new_document(s);
+      break;
+    case PendingAction::Kind::OpenDialog:
+      s.ui.dialog_request = a.dialog;
+      break;
+    case PendingAction::Kind::OpenFile:
+      open_file(s, a.path);
+      break;
+    case PendingAction::Kind::None:
+      break;
   }
 }
 
@@ -284,7 +292,8 @@ void answer_save(AppState& s) {
     s.ui.dialog_request = FileAction::SaveSession;
     return;
   }
-  if (save_session(s, s.session.path)) answer_dont_save(s);
+  if (save_session(s, s.session.path))
+    answer_dont_save(s);
   else
     answer_cancel(s);  // the error is shown; the document stays
 }
@@ -417,7 +426,8 @@ bool recover_autosave(AppState& s) {
   s.dirty = true;  // recovered work is saved nowhere yet
   s.session.dirty_since = -1.0;
   s.session.autosaved_revision = 0;
-  report(s, MessageLevel::Info, "recovered the autosaved session" + (d.autosave_of.empty() ? std::string() : " of " + d.autosave_of));
+  report(s, MessageLevel::Info,
+         "recovered the autosaved session" + (d.autosave_of.empty() ? std::string() : " of " + d.autosave_of));
   return true;
 }
 

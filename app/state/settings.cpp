@@ -26,16 +26,17 @@ std::string settings_to_json(const AppState& s) {
   json j;
   j["cagelab_settings"] = 1;
   j["recent_files"] = s.ui.recent_files;
-  j["snapshot"] = {{"folder", s.ui.snapshot.folder},
-                   {"scale", s.ui.snapshot.scale},
-                   {"transparent", s.ui.snapshot.transparent}};
+  j["snapshot"] = {
+      {"folder", s.ui.snapshot.folder}, {"scale", s.ui.snapshot.scale}, {"transparent", s.ui.snapshot.transparent}};
   j["panels"] = {{"left_column", s.ui.show_left_column},
                  {"tools", s.ui.show_tools},
                  {"fbx_importer", s.ui.show_fbx_importer},
                  {"animator", s.ui.show_animator}};
   j["view"] = {{"background", r.background},
                {"character_colour", r.character_colour},
-               {"shading", r.shading == render::Shading::None ? "none" : r.shading == render::Shading::Flat ? "flat" : "smooth"},
+               {"shading", r.shading == render::Shading::None   ? "none"
+                           : r.shading == render::Shading::Flat ? "flat"
+                                                                : "smooth"},
                {"handle_size_percent", s.view.handle_size_percent},
                {"auto_bind", s.ui.auto_bind}};
   return j.dump(2) + "\n";
@@ -48,7 +49,8 @@ void read_value(const json& j, const char* key, T& out, Check ok, std::vector<st
   if (!j.is_object() || !j.contains(key)) return;
   try {
     T v = j.at(key).get<T>();
-    if (ok(v)) out = v;
+    if (ok(v))
+      out = v;
     else
       warnings.push_back(std::string("\"") + key + "\" out of range, ignored");
   } catch (const std::exception&) {
@@ -70,15 +72,18 @@ Status settings_from_json(const std::string& text, const std::string& name, AppS
   std::vector<std::string> w;
   auto any = [](const auto&) { return true; };
   std::vector<std::string> recent;
-  read_value(j, "recent_files", recent, [](const std::vector<std::string>& v) { return v.size() <= 64; }, w);
+  read_value(
+      j, "recent_files", recent, [](const std::vector<std::string>& v) { return v.size() <= 64; }, w);
   s.ui.recent_files.clear();
   for (const auto& r : recent)
     if (!r.empty() && r.size() < 4096) s.ui.recent_files.push_back(r);
   if (s.ui.recent_files.size() > 12) s.ui.recent_files.resize(12);
   if (j.contains("snapshot")) {
     const json& sn = j["snapshot"];
-    read_value(sn, "folder", s.ui.snapshot.folder, [](const std::string& f) { return !f.empty() && f.size() < 4096; }, w);
-    read_value(sn, "scale", s.ui.snapshot.scale, [](int v) { return v == 1 || v == 2 || v == 4; }, w);
+    read_value(
+        sn, "folder", s.ui.snapshot.folder, [](const std::string& f) { return !f.empty() && f.size() < 4096; }, w);
+    read_value(
+        sn, "scale", s.ui.snapshot.scale, [](int v) { return v == 1 || v == 2 || v == 4; }, w);
     read_value(sn, "transparent", s.ui.snapshot.transparent, any, w);
   }
   if (j.contains("panels")) {
@@ -94,13 +99,16 @@ Status settings_from_json(const std::string& text, const std::string& name, AppS
     read_value(v, "background", r.background, unit_colour, w);
     read_value(v, "character_colour", r.character_colour, unit_colour, w);
     std::string shading;
-    read_value(v, "shading", shading, [](const std::string& x) { return x == "none" || x == "flat" || x == "smooth"; }, w);
-    if (shading == "none") r.shading = render::Shading::None;
+    read_value(
+        v, "shading", shading, [](const std::string& x) { return x == "none" || x == "flat" || x == "smooth"; }, w);
+    if (shading == "none")
+      r.shading = render::Shading::None;
     else if (shading == "flat")
       r.shading = render::Shading::Flat;
     else if (shading == "smooth")
       r.shading = render::Shading::Smooth;
-    read_value(v, "handle_size_percent", s.view.handle_size_percent, [](double x) { return x >= 0.05 && x <= 10.0; }, w);
+    read_value(
+        v, "handle_size_percent", s.view.handle_size_percent, [](double x) { return x >= 0.05 && x <= 10.0; }, w);
     read_value(v, "auto_bind", s.ui.auto_bind, any, w);
   }
   Status st;

@@ -24,7 +24,7 @@ struct BindJob {
   std::shared_ptr<const Mesh> cage;
   std::vector<CoordKind> kinds;  ///< computed in this order
   int threads = 0;               ///< worker threads of bind(); 0 = all hardware threads
-  CoordParams params;           ///< the parameters of the types that take them
+  CoordParams params;            ///< the parameters of the types that take them
 };
 
 struct BindResult {

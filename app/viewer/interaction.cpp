@@ -51,7 +51,8 @@ bool deform_drag(AppState& s, int button, double dx, double dy, int axis, std::u
     const Eigen::RowVector3d c = selection_centroid(s);
     const double px = cam.pixel_size_at({c[0], c[1], c[2]}, s.ui.canvas_height);
     Eigen::Vector3d d = (dx * right - dy * up) * px;
-    if (axis == 0) d = d.dot(right) * right;
+    if (axis == 0)
+      d = d.dot(right) * right;
     else if (axis == 1)
       d = d.dot(up) * up;
     else if (axis == 2)
@@ -61,7 +62,8 @@ bool deform_drag(AppState& s, int button, double dx, double dy, int axis, std::u
   // Rotation: half a turn per canvas height, like the camera's orbit.
   const double k = kPi / std::max(s.ui.canvas_height, 1);
   Eigen::Matrix3d R;
-  if (axis == 0) R = Eigen::AngleAxisd(dy * k, right).toRotationMatrix();
+  if (axis == 0)
+    R = Eigen::AngleAxisd(dy * k, right).toRotationMatrix();
   else if (axis == 1)
     R = Eigen::AngleAxisd(dx * k, up).toRotationMatrix();
   else if (axis == 2)
@@ -95,7 +97,8 @@ void handle_shortcuts(AppState& s, bool document_undo) {
   if (s.ui.drag.active) return;
   if (ctrl) {
     if (document_undo && pressed(GLFW_KEY_Z)) {
-      if (shift) redo(s);
+      if (shift)
+        redo(s);
       else
         undo(s);
     }
@@ -104,7 +107,8 @@ void handle_shortcuts(AppState& s, bool document_undo) {
     if (pressed(GLFW_KEY_O)) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCharacter});
     if (pressed(GLFW_KEY_N)) request(s, {PendingAction::Kind::New});
     if (pressed(GLFW_KEY_S) && s.has_character() && s.has_cage()) {
-      if (shift) open_file_dialog(s, FileAction::SaveSession);
+      if (shift)
+        open_file_dialog(s, FileAction::SaveSession);
       else
         save_session_or_ask(s);
     }
@@ -153,7 +157,8 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
     }
     if (!d.active && io.MouseWheel != 0.0f) {
       const bool scale = mode == Mode::Deform && !selected_handles(s).empty() && !s.ui.cage_locked;
-      if (scale) deform_wheel(s, io.MouseWheel, held_axis(), 0);
+      if (scale)
+        deform_wheel(s, io.MouseWheel, held_axis(), 0);
       else
         s.view.camera.zoom(io.MouseWheel);
     }
@@ -186,7 +191,8 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
       if (d.moved) finished = SelectionRectangle{d.start_x, d.start_y, mx, my, d.mode == Mode::Select};
     } else if (selecting) {
       const SelectOp op = d.mode == Mode::Select ? SelectOp::Add : SelectOp::Remove;
-      if (d.moved) select_handles(s, handles_in_rectangle(s, d.start_x, d.start_y, mx, my), op);
+      if (d.moved)
+        select_handles(s, handles_in_rectangle(s, d.start_x, d.start_y, mx, my), op);
       else {
         const int k = pick_handle(s, mx, my);
         if (k >= 0) select_handle(s, k, op);

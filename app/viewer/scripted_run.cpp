@@ -91,10 +91,11 @@ BenchReport Viewer::bench(int frames) {
 
 int run_bench(Viewer& v, int frames) {
   const BenchReport r = v.bench(frames);
-  std::printf("bench: %d frames, %ld vertices, %ld handles dragged: median %.2f ms (%.1f fps), mean %.2f ms, "
-              "90%% under %.2f ms; deform %.2f ms, upload %.2f ms a frame\n",
-              r.frames, r.vertices, r.handles_moved, r.median_ms, r.median_ms > 0 ? 1000.0 / r.median_ms : 0.0,
-              r.mean_ms, r.p90_ms, r.deform_ms, r.upload_ms);
+  std::printf(
+      "bench: %d frames, %ld vertices, %ld handles dragged: median %.2f ms (%.1f fps), mean %.2f ms, "
+      "90%% under %.2f ms; deform %.2f ms, upload %.2f ms a frame\n",
+      r.frames, r.vertices, r.handles_moved, r.median_ms, r.median_ms > 0 ? 1000.0 / r.median_ms : 0.0, r.mean_ms,
+      r.p90_ms, r.deform_ms, r.upload_ms);
   std::fflush(stdout);
   return r.frames > 0 ? 0 : 1;
 }

@@ -98,7 +98,8 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
   render::set_gl_window_hints();
   glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
   if (options.hidden) glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-  v->window_ = glfwCreateWindow(std::max(options.width, 320), std::max(options.height, 240), "CageLab", nullptr, nullptr);
+  v->window_ =
+      glfwCreateWindow(std::max(options.width, 320), std::max(options.height, 240), "CageLab", nullptr, nullptr);
   if (!v->window_) {
     error = "cannot open an OpenGL 3.3 core window (is there a display? try xvfb-run)";
     return nullptr;
@@ -245,7 +246,8 @@ void Viewer::sync_canvas() {
   const double t0 = now_ms();
   bool bounds = false;
   if (rev.character_mesh != up.character_mesh) {
-    if (s.has_character()) canvas_->set_character(character_vertices(s), s.document.character->F, s.scene.character_front);
+    if (s.has_character())
+      canvas_->set_character(character_vertices(s), s.document.character->F, s.scene.character_front);
     else
       canvas_->set_character(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3), render::FrontFace::None);
     up.character_mesh = rev.character_mesh;
@@ -258,7 +260,8 @@ void Viewer::sync_canvas() {
     bounds = true;
   }
   if (rev.cage_mesh != up.cage_mesh) {
-    if (s.has_cage()) canvas_->set_cage(s.document.cage_pose, s.document.cage->F, s.document.cage->Q);
+    if (s.has_cage())
+      canvas_->set_cage(s.document.cage_pose, s.document.cage->F, s.document.cage->Q);
     else
       canvas_->set_cage(Eigen::MatrixXd(0, 3), Eigen::MatrixXi(0, 3));
     up.cage_mesh = rev.cage_mesh;
@@ -468,10 +471,11 @@ bool Viewer::frame() {
   AppState& s = *state_;
   glfwMakeContextCurrent(window_);
   // Sleep between events only when nothing moves on its own (binding, drags, playback, recording).
-  const bool busy = s.ui.worker.busy() || s.ui.cage_gen.task.busy() || s.ui.drag.active || options_.quit_after_frames > 0 || benchmarking_ ||
-                    !dropped_.empty() || options_.hidden || s.animation.playing || animation_job_running(s) ||
-                    metrics_pending(s);
-  if (busy || idle_frames_ < 3) glfwPollEvents();
+  const bool busy = s.ui.worker.busy() || s.ui.cage_gen.task.busy() || s.ui.drag.active ||
+                    options_.quit_after_frames > 0 || benchmarking_ || !dropped_.empty() || options_.hidden ||
+                    s.animation.playing || animation_job_running(s) || metrics_pending(s);
+  if (busy || idle_frames_ < 3)
+    glfwPollEvents();
   else
     glfwWaitEventsTimeout(0.25);
   if (event_count_ != seen_events_) {
@@ -532,7 +536,8 @@ bool Viewer::frame() {
   o.transparent_background = false;
   const render::Viewport cv{s.ui.canvas_x, fbh - s.ui.canvas_y - s.ui.canvas_height, s.ui.canvas_width,
                             s.ui.canvas_height};
-  if (comparing(s)) compare_renderer().draw(s, *canvas_, o, fbh);
+  if (comparing(s))
+    compare_renderer().draw(s, *canvas_, o, fbh);
   else if (cv.width > 1 && cv.height > 1)
     canvas_->draw(s.view.camera, o, cv);
   glViewport(0, 0, fbw, fbh);

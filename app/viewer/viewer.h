@@ -24,13 +24,13 @@ class CompareRenderer;
 struct ViewerOptions {
   std::string character_path;  ///< with cage_path: opened at start (bound in the background)
   std::string cage_path;
-  std::string scene_path;  ///< a scene file (FBX, glTF) instead of the two
+  std::string scene_path;    ///< a scene file (FBX, glTF) instead of the two
   std::string session_path;  ///< a session file (.cagelab) instead of all of the above
   CoordKind coords = CoordKind::MeanValue;
-  CoordParams coord_params;  ///< the parameters of the coordinate types (the harmonic grid)
-  std::string weights_path;  ///< weights file instead of computing
-  std::string camera_path;   ///< camera file instead of framing the scene
-  std::string pose_path;     ///< posed cage file: the starting pose
+  CoordParams coord_params;         ///< the parameters of the coordinate types (the harmonic grid)
+  std::string weights_path;         ///< weights file instead of computing
+  std::string camera_path;          ///< camera file instead of framing the scene
+  std::string pose_path;            ///< posed cage file: the starting pose
   int width = 1600, height = 1000;  ///< window size (screen units)
   bool hidden = false;              ///< no visible window (tests)
   /// Read and write settings.json and imgui.ini in the config folder; autosave into the state folder

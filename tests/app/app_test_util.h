@@ -45,8 +45,8 @@ inline void open_default_scene(cagelab::app::AppState& s) {
   const DefaultScene& d = default_scene();
   s.ui.auto_bind = false;
   s.bindings.push_back({d.character, d.cage, cagelab::CoordKind::MeanValue, d.mvc, "test"});
-  REQUIRE(cagelab::app::apply(s, cagelab::app::ReplaceScene{d.character, asset("character.obj"), d.cage,
-                                                            asset("cage.obj")}));
+  REQUIRE(cagelab::app::apply(
+      s, cagelab::app::ReplaceScene{d.character, asset("character.obj"), d.cage, asset("cage.obj")}));
   REQUIRE(s.scene.binding != nullptr);
   s.undo_stack.clear();
   s.dirty = false;  // as after opening files: nothing to save yet
@@ -78,10 +78,10 @@ inline std::string temp_folder(const std::string& name) {
 
 /// When no window could be opened (`error` says why): skips the rest of the test case if there is no
 /// display at all, and fails it if there is one (then the window itself is what broke).
-#define CAGELAB_NO_WINDOW(error)                                                                    \
-  do {                                                                                              \
+#define CAGELAB_NO_WINDOW(error)                                                                         \
+  do {                                                                                                   \
     if (!cagelab_test::have_display()) CAGELAB_SKIP("no display (" << error << "); run under xvfb-run"); \
-    FAIL("a display is set but no window opens: " << error);                                        \
+    FAIL("a display is set but no window opens: " << error);                                             \
   } while (0)
 
 /// An OpenGL 3.3 context as `context` for a GL test case (see CAGELAB_NO_WINDOW when there is none).

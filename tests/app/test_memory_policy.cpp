@@ -1,7 +1,6 @@
 // memory_policy: the estimate of a binding's size and the message of commands that cannot hold it.
 #include "app/state/memory_policy.h"
 
-
 #include <catch2/catch.hpp>
 
 #include "cagelab/binding_layout.h"

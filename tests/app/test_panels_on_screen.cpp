@@ -94,7 +94,7 @@ void check_window_pixels(const AppState& s, const render::Image& img) {
   const auto& bg = s.view.render.background;
   REQUIRE(img.width >= s.ui.canvas_x + s.ui.canvas_width);
   REQUIRE(img.height >= s.ui.canvas_y + s.ui.canvas_height);
-  REQUIRE(s.ui.canvas_x > 0);  // the left column
+  REQUIRE(s.ui.canvas_x > 0);                              // the left column
   REQUIRE(s.ui.canvas_x + s.ui.canvas_width < img.width);  // the Tools column
   const int y0 = s.ui.canvas_y, y1 = s.ui.canvas_y + s.ui.canvas_height;
   const Rect canvas{s.ui.canvas_x, y0, s.ui.canvas_x + s.ui.canvas_width, y1};
@@ -105,8 +105,8 @@ void check_window_pixels(const AppState& s, const render::Image& img) {
   CHECK(canvas_bg > 0.4);
   for (const Rect& panel : {left, right}) {
     const auto [colour, share] = dominant_colour(img, panel);
-    INFO("panel " << panel.x0 << ".." << panel.x1 << ": colour " << colour[0] << " " << colour[1] << " "
-                  << colour[2] << " on " << share << " of it");
+    INFO("panel " << panel.x0 << ".." << panel.x1 << ": colour " << colour[0] << " " << colour[1] << " " << colour[2]
+                  << " on " << share << " of it");
     CHECK(share_of_colour(img, panel, bg) < 0.02);
     CHECK(share > 0.4);  // its own background
     int distance = 0;
@@ -229,7 +229,8 @@ TEST_CASE("a character alone gets a cage from Generate cage, drawn and bound", "
   const std::array<float, 3> cage_rgb{s.view.render.cage_colour[0], s.view.render.cage_colour[1],
                                       s.view.render.cage_colour[2]};
   render::Image before = frames_and_screenshot(*v, "generate_cage_before");
-  const Rect canvas{s.ui.canvas_x, s.ui.canvas_y, s.ui.canvas_x + s.ui.canvas_width, s.ui.canvas_y + s.ui.canvas_height};
+  const Rect canvas{s.ui.canvas_x, s.ui.canvas_y, s.ui.canvas_x + s.ui.canvas_width,
+                    s.ui.canvas_y + s.ui.canvas_height};
   CHECK(share_of_colour(before, canvas, cage_rgb) < 1e-4);
 
   REQUIRE(start_generate_cage(s));

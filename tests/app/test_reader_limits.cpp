@@ -135,9 +135,7 @@ TEST_CASE("scene import: a vertex past the coordinate limit is refused, naming t
       "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
   cagelab_test::TempDir dir;
   const std::string path = dir.file("huge.dae");
-  {
-    std::ofstream(path) << doc;
-  }
+  { std::ofstream(path) << doc; }
   cagelab::app::SceneFile scene;
   const Status s = cagelab::app::read_scene(path, scene);
   INFO(s.message);

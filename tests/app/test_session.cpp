@@ -30,8 +30,8 @@ using namespace cagelab;
 using namespace cagelab::app;
 using cagelab_test::asset;
 using cagelab_test::listing;
-using cagelab_test::slurp;
 using cagelab_test::open_default_scene;
+using cagelab_test::slurp;
 using cagelab_test::temp_folder;
 namespace fs = std::filesystem;
 
@@ -129,7 +129,8 @@ struct StateHome {
     ::setenv("XDG_STATE_HOME", folder.c_str(), 1);
   }
   ~StateHome() {
-    if (had_old) ::setenv("XDG_STATE_HOME", old.c_str(), 1);
+    if (had_old)
+      ::setenv("XDG_STATE_HOME", old.c_str(), 1);
     else
       ::unsetenv("XDG_STATE_HOME");
     std::error_code ec;
@@ -455,8 +456,7 @@ TEST_CASE("session: Save / Don't save / Cancel before New, Open and Quit", "[app
   fs::remove_all(dir);
 }
 
-TEST_CASE("session: the viewer opens a session with its camera and keeps the document on a thrown error",
-          "[app]") {
+TEST_CASE("session: the viewer opens a session with its camera and keeps the document on a thrown error", "[app]") {
   AppState a;
   const std::string dir = saved_work("session_viewer", a);
   ViewerOptions o;
@@ -517,8 +517,9 @@ TEST_CASE("session: the viewer opens a session with its camera and keeps the doc
   const render::Image here = v->window_image();
   v->keep_window_images(false);
   const std::string png = dir + "/reopened.png";
-  const std::string cmd = std::string(CAGELAB_EXE) + " view '" + saved + "' --quit-after-frames 3 --hidden --no-config " +
-                          "--window-size 1280x800 --screenshot '" + png + "' > '" + dir + "/out.txt' 2>&1";
+  const std::string cmd = std::string(CAGELAB_EXE) + " view '" + saved +
+                          "' --quit-after-frames 3 --hidden --no-config " + "--window-size 1280x800 --screenshot '" +
+                          png + "' > '" + dir + "/out.txt' 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   render::Image reopened;
   REQUIRE(render::read_png(png, reopened).ok);

@@ -23,7 +23,8 @@ Rgb at(const render::Image& img, int x, int y) {
   return {p[0], p[1], p[2], p[3]};
 }
 bool near_colour(Rgb c, const std::array<float, 3>& want, int tolerance) {
-  return std::abs(c.r - int(want[0] * 255 + 0.5f)) <= tolerance && std::abs(c.g - int(want[1] * 255 + 0.5f)) <= tolerance &&
+  return std::abs(c.r - int(want[0] * 255 + 0.5f)) <= tolerance &&
+         std::abs(c.g - int(want[1] * 255 + 0.5f)) <= tolerance &&
          std::abs(c.b - int(want[2] * 255 + 0.5f)) <= tolerance;
 }
 

@@ -90,8 +90,7 @@ TEST_CASE("one drag gesture is one undo step", "[app][deform]") {
   CHECK(s.document.cage_pose == default_scene().cage->V);
 }
 
-TEST_CASE("rotation keeps the barycentre and the distances; scaling scales them about the centroid",
-          "[app][deform]") {
+TEST_CASE("rotation keeps the barycentre and the distances; scaling scales them about the centroid", "[app][deform]") {
   AppState s;
   open_default_scene(s);
   const std::vector<int> by_x = handles_by_x(s);
@@ -391,8 +390,9 @@ TEST_CASE("camera JSON round-trips and bad cameras change nothing", "[app][io]")
   CHECK(c.distance == s.view.camera.distance);
   CHECK(std::fabs(glm::dot(c.rotation, s.view.camera.rotation)) == Approx(1.0));
   const render::Camera before = s.view.camera;
-  for (const char* bad : {"", "[]", "{\"cagelab_camera\": 1}", "{\"cagelab_camera\":1,\"target\":[0,0],\"distance\":1,"
-                                                               "\"rotation\":[1,0,0,0]}",
+  for (const char* bad : {"", "[]", "{\"cagelab_camera\": 1}",
+                          "{\"cagelab_camera\":1,\"target\":[0,0],\"distance\":1,"
+                          "\"rotation\":[1,0,0,0]}",
                           "{\"cagelab_camera\":1,\"target\":[0,0,0],\"distance\":-1,\"rotation\":[1,0,0,0]}",
                           "{\"cagelab_camera\":1,\"target\":[0,0,0],\"distance\":1,\"rotation\":[0,0,0,0]}"}) {
     CHECK_FALSE(paste_camera(s, bad));

@@ -53,8 +53,8 @@ TEST_CASE("every writer on a full tmpfs keeps the old file and leaves no tempora
       {"work.cagelab", [&](const std::string& p) { return save_session(s, p); }},
       {"walk.glb",
        [&](const std::string& p) {
-         const Status st = export_animation_gltf(*s.document.character, *s.scene.binding, animation_track(s),
-                                                 GltfExportOptions{}, p);
+         const Status st =
+             export_animation_gltf(*s.document.character, *s.scene.binding, animation_track(s), GltfExportOptions{}, p);
          if (!st) report_error(s, st.message);
          return st.ok;
        }},

@@ -79,8 +79,9 @@ const std::map<std::string, std::string> kExpect = {
     {"ply_ascii_face_one_vertex.ply", "ply_ascii_face_one_vertex.ply:16: face has 1 corners"},
     {"ply_ascii_garbage.ply", "ply_ascii_garbage.ply:12: malformed vertex coordinate '1x'"},
     {"ply_binary_truncated.ply", "ply_binary_truncated.ply: element 'face' 3 (byte offset "},
-    {"ply_binary_truncated_vertices.ply", "ply_binary_truncated_vertices.ply: header declares 4 vertices and 4 faces "
-                                          "but only 30 bytes"},
+    {"ply_binary_truncated_vertices.ply",
+     "ply_binary_truncated_vertices.ply: header declares 4 vertices and 4 faces "
+     "but only 30 bytes"},
     {"ply_binary_list_too_long.ply", "ply_binary_list_too_long.ply: element 'face' 3 (byte offset "},
     {"ply_binary_wrong_index_size.ply", "ply_binary_wrong_index_size.ply: element 'face' "},
     {"ply_binary_nan.ply", "ply_binary_nan.ply: element 'vertex' 1 (byte offset "},
@@ -89,11 +90,13 @@ const std::map<std::string, std::string> kExpect = {
     {"ply_binary_negative_index.ply", "): face index -1 out of range (4 vertices)"},
     {"ply_binary_face_two_vertices.ply", "ply_binary_face_two_vertices.ply: element 'face' 2 (byte offset "},
     {"ply_binary_negative_list_count.ply", "ply_binary_negative_list_count.ply: element 'face' 3 (byte offset "},
-    {"ply_element_without_properties.ply", "ply_element_without_properties.ply:7: element 'marker' has "
-                                           "1005555555555555 items but no properties"},
+    {"ply_element_without_properties.ply",
+     "ply_element_without_properties.ply:7: element 'marker' has "
+     "1005555555555555 items but no properties"},
     {"weights_empty.txt", "weights_empty.txt: empty weights file"},
-    {"weights_wrong_columns.txt", "weights_wrong_columns.txt:1: 5 values per line, expected 4 (one per cage vertex) "
-                                  "or 8 (Green / Triquad Green: 4 phi + 4 psi) or 52 (Somigliana: 36 phi + 16 psi)"},
+    {"weights_wrong_columns.txt",
+     "weights_wrong_columns.txt:1: 5 values per line, expected 4 (one per cage vertex) "
+     "or 8 (Green / Triquad Green: 4 phi + 4 psi) or 52 (Somigliana: 36 phi + 16 psi)"},
     {"weights_wrong_rows.txt", "weights_wrong_rows.txt: 3 lines, expected 4 (one per character vertex)"},
     {"weights_too_many_rows.txt", "weights_too_many_rows.txt: 5 lines, expected 4"},
     {"weights_ragged_row.txt", "weights_ragged_row.txt:3: 3 values, expected 4"},
@@ -104,14 +107,11 @@ const std::map<std::string, std::string> kExpect = {
     {"weights_green_ragged.txt", "weights_green_ragged.txt:3: 7 values, expected 8"},
     {"weights_sparse_out_of_range.txt", "weights_sparse_out_of_range.txt:4: cage vertex 4 out of range"},
     {"weights_sparse_mesh_index_out_of_range.txt", "weights_sparse_mesh_index_out_of_range.txt:3: mesh vertex 7 out"},
-    {"weights_sparse_duplicate.txt", "weights_sparse_duplicate.txt:4: pair (cage vertex 0, mesh vertex 0) already "
-                                     "given on line 1"},
+    {"weights_sparse_duplicate.txt",
+     "weights_sparse_duplicate.txt:4: pair (cage vertex 0, mesh vertex 0) already "
+     "given on line 1"},
     {"weights_sparse_garbage.txt", "weights_sparse_garbage.txt:2: malformed mesh vertex index 'x'"},
 };
-
-
-
-
 
 bool starts_with(const std::string& s, const std::string& p) { return s.compare(0, p.size(), p) == 0; }
 
@@ -234,7 +234,8 @@ TEST_CASE("bad files: 10 MB lines in every reader", "[io]") {
       {"long_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 " + big + "\n", "long_face.obj:4: face index"},
       {"long.ply", "ply\nformat ascii 1.0\ncomment " + big + "\nelement vertex 1\nproperty float x\nend_header\n" + big,
        "long.ply"},
-      {"long_header.ply", "ply\nformat ascii 1.0\nelement " + big + "\nend_header\n", "long_header.ply:3: malformed element"},
+      {"long_header.ply", "ply\nformat ascii 1.0\nelement " + big + "\nend_header\n",
+       "long_header.ply:3: malformed element"},
       {"weights_long.txt", "0.25 0.25 0.25 " + big + "x\n", "weights_long.txt:1: malformed number"},
   };
   for (const Case& c : cases) {

@@ -281,7 +281,8 @@ TEST_CASE("parallel blocks: every block runs once, claimed in runs, and cancelli
   std::atomic<long> calls{0};
   int reports = 0;
   const bool done = parallel_blocks(
-      100000, 32, 1, [&](double) { return ++reports < 2; }, [&](long, long, int) {
+      100000, 32, 1, [&](double) { return ++reports < 2; },
+      [&](long, long, int) {
         ++calls;
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       },

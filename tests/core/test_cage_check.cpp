@@ -36,8 +36,8 @@ Mesh cube() { return load(cagelab_test::test_data("cube_quads.obj")); }
 /// Unit icosphere subdivided `level` times (20 · 4^level faces), outward.
 Mesh icosphere(int level) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::RowVector3d> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                       {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::RowVector3d> V = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                       {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   std::vector<Eigen::RowVector3i> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -265,7 +265,7 @@ TEST_CASE("count_outside: points on the cage surface are inside", "[coords]") {
     P.topRows(cage.V.rows()) = cage.V;  // on every vertex
     for (long f = 0; f < nf; ++f) {
       const Eigen::RowVector3d a = cage.V.row(cage.F(f, 0)), b = cage.V.row(cage.F(f, 1)), c = cage.V.row(cage.F(f, 2));
-      P.row(cage.V.rows() + 2 * f) = (a + b + c) / 3;  // on every face
+      P.row(cage.V.rows() + 2 * f) = (a + b + c) / 3;        // on every face
       P.row(cage.V.rows() + 2 * f + 1) = 0.3 * a + 0.7 * b;  // on every edge
     }
     CHECK(cagelab::count_outside(P, cage) == 0);
@@ -333,9 +333,9 @@ TEST_CASE("cage check: the shared cages are closed and outward and enclose their
 
 TEST_CASE("cage check: the shared quad cages split consistently", "[coords]") {
   CAGELAB_REQUIRE_SHARED_DATA();
-  for (const char* f : {"ogre/Ogre_Cage.obj", "manhead/ManHead_Cage.obj", "spikybox/SpikyBox_Cage.obj",
-                        "ogre/Ogre_Cage_Deformed.obj", "manhead/ManHead_Cage_Deformed.obj",
-                        "spikybox/SpikyBox_Cage_Deformed.obj"}) {
+  for (const char* f :
+       {"ogre/Ogre_Cage.obj", "manhead/ManHead_Cage.obj", "spikybox/SpikyBox_Cage.obj", "ogre/Ogre_Cage_Deformed.obj",
+        "manhead/ManHead_Cage_Deformed.obj", "spikybox/SpikyBox_Cage_Deformed.obj"}) {
     INFO(f);
     const Mesh cage = load(cagelab_test::shared_data(f));
     CHECK(cage.triangulated);

@@ -70,7 +70,8 @@ Mesh gen_torus(int n, int m) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < m; ++j) {
       const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / m;
-      t.V.row(i * m + j) << (1 + 0.35 * std::cos(v)) * std::cos(u), (1 + 0.35 * std::cos(v)) * std::sin(u), 0.35 * std::sin(v);
+      t.V.row(i * m + j) << (1 + 0.35 * std::cos(v)) * std::cos(u), (1 + 0.35 * std::cos(v)) * std::sin(u),
+          0.35 * std::sin(v);
       const int a = i * m + j, b = ((i + 1) % n) * m + j, c = ((i + 1) % n) * m + (j + 1) % m, d = i * m + (j + 1) % m;
       t.F.row(2 * (i * m + j)) << a, b, c;
       t.F.row(2 * (i * m + j) + 1) << a, c, d;
@@ -189,9 +190,9 @@ GenCheck gen_check(const Mesh& character, const Mesh& cage) {
     if (cagelab_test::winding(cage, p) < 0.5) ++r.outside;
     for (Eigen::Index f = 0; f < cage.F.rows(); ++f) {
       double bary[3];
-      r.clearance = std::min(r.clearance, std::sqrt(cagelab::closest_point_on_triangle(p, gen_corner(cage, f, 0),
-                                                                                      gen_corner(cage, f, 1),
-                                                                                      gen_corner(cage, f, 2), bary)));
+      r.clearance =
+          std::min(r.clearance, std::sqrt(cagelab::closest_point_on_triangle(
+                                    p, gen_corner(cage, f, 0), gen_corner(cage, f, 1), gen_corner(cage, f, 2), bary)));
     }
   }
   // No character triangle meets a cage face (boxes first).
@@ -199,7 +200,8 @@ GenCheck gen_check(const Mesh& character, const Mesh& cage) {
     const Eigen::Vector3d A[3] = {gen_corner(cage, f, 0), gen_corner(cage, f, 1), gen_corner(cage, f, 2)};
     const Eigen::Vector3d lo = A[0].cwiseMin(A[1]).cwiseMin(A[2]), hi = A[0].cwiseMax(A[1]).cwiseMax(A[2]);
     for (Eigen::Index g = 0; g < character.F.rows(); ++g) {
-      const Eigen::Vector3d B[3] = {gen_corner(character, g, 0), gen_corner(character, g, 1), gen_corner(character, g, 2)};
+      const Eigen::Vector3d B[3] = {gen_corner(character, g, 0), gen_corner(character, g, 1),
+                                    gen_corner(character, g, 2)};
       const Eigen::Vector3d blo = B[0].cwiseMin(B[1]).cwiseMin(B[2]), bhi = B[0].cwiseMax(B[1]).cwiseMax(B[2]);
       if ((blo.array() > hi.array()).any() || (bhi.array() < lo.array()).any()) continue;
       if (gen_triangles_meet(A, B, tol)) ++r.crossings;
@@ -210,9 +212,9 @@ GenCheck gen_check(const Mesh& character, const Mesh& cage) {
     double best = std::numeric_limits<double>::infinity();
     for (Eigen::Index g = 0; g < character.F.rows(); ++g) {
       double bary[3];
-      best = std::min(best, cagelab::closest_point_on_triangle(cage.V.row(v).transpose(), gen_corner(character, g, 0),
-                                                               gen_corner(character, g, 1), gen_corner(character, g, 2),
-                                                               bary));
+      best = std::min(
+          best, cagelab::closest_point_on_triangle(cage.V.row(v).transpose(), gen_corner(character, g, 0),
+                                                   gen_corner(character, g, 1), gen_corner(character, g, 2), bary));
     }
     r.mean_distance += std::sqrt(best);
   }

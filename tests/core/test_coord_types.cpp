@@ -13,8 +13,8 @@
 #include "core/quad_fixtures.h"
 #include "test_util.h"
 
-using cagelab::BindOptions;
 using cagelab::Binding;
+using cagelab::BindOptions;
 using cagelab::CoordKind;
 using cagelab::CoordType;
 using cagelab::Holds;
@@ -132,7 +132,8 @@ TEST_CASE("bind: every type of the table, with the guarantees its entry states",
       if (t.linear_precision != Holds::No) {
         // At rest, and under a similarity of the cage (rotation, uniform scale, shift; Green coordinates
         // follow no more than that) the character follows.
-        const Eigen::Matrix3d A = 1.3 * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+        const Eigen::Matrix3d A =
+            1.3 * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
         const Eigen::RowVector3d shift(0.3, -0.2, 0.5);
         const Eigen::MatrixXd posed = (cage.V * A.transpose()).rowwise() + shift;
         const Eigen::MatrixXd want = (X * A.transpose()).rowwise() + shift;
@@ -163,7 +164,8 @@ TEST_CASE("bind: every type on cages of quads; weights files and drags reproduce
     Eigen::MatrixXd X = cagelab_test::points_inside(cage, 30, 7);
     const Mesh character{X, Eigen::MatrixXi(0, 3)};
     Eigen::MatrixXd posed = cage.V;
-    for (Eigen::Index i = 0; i < posed.rows(); ++i) posed.row(i) += 0.1 * Eigen::RowVector3d(std::sin(3.0 * i), std::cos(i), 0.5);
+    for (Eigen::Index i = 0; i < posed.rows(); ++i)
+      posed.row(i) += 0.1 * Eigen::RowVector3d(std::sin(3.0 * i), std::cos(i), 0.5);
     for (const CoordType& t : cagelab::coord_types()) {
       CAPTURE(name, t.token);
       BindOptions o;
@@ -207,8 +209,7 @@ TEST_CASE("bind: every type on cages of quads; weights files and drags reproduce
   }
 }
 
-TEST_CASE("bind: the quad types refuse polygons of more than four corners; the others bind their fans",
-          "[coords]") {
+TEST_CASE("bind: the quad types refuse polygons of more than four corners; the others bind their fans", "[coords]") {
   Mesh cage;
   REQUIRE(cagelab::read_mesh(cagelab_test::test_data("bad/cage_pentagon.obj"), cage).ok);
   REQUIRE(cage.large_polygons == 2);

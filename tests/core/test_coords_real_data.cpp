@@ -62,7 +62,8 @@ Mesh load_real_mesh(const std::string& rel) {
 double signed_volume(const Mesh& m) {
   double v = 0;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    v += Eigen::Vector3d(m.V.row(m.F(f, 0))).dot(Eigen::Vector3d(m.V.row(m.F(f, 1))).cross(Eigen::Vector3d(m.V.row(m.F(f, 2)))));
+    v += Eigen::Vector3d(m.V.row(m.F(f, 0)))
+             .dot(Eigen::Vector3d(m.V.row(m.F(f, 1))).cross(Eigen::Vector3d(m.V.row(m.F(f, 2)))));
   return v / 6;
 }
 

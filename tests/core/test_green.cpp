@@ -32,8 +32,13 @@ Eigen::MatrixXd rest_positions(const GC& g, const Mesh& cage) {
 
 /// φ and ψ of one point by brute-force quadrature: every face split 4^5 times, 7-point Gauss rule.
 void quadrature(const Eigen::Vector3d& x, const Mesh& cage, Eigen::VectorXd& phi, Eigen::VectorXd& psi) {
-  static const double w7[7] = {0.225, 0.132394152788506, 0.132394152788506, 0.132394152788506,
-                               0.125939180544827, 0.125939180544827, 0.125939180544827};
+  static const double w7[7] = {0.225,
+                               0.132394152788506,
+                               0.132394152788506,
+                               0.132394152788506,
+                               0.125939180544827,
+                               0.125939180544827,
+                               0.125939180544827};
   static const double b7[7][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3},
                                   {0.059715871789770, 0.470142064105115, 0.470142064105115},
                                   {0.470142064105115, 0.059715871789770, 0.470142064105115},
@@ -157,10 +162,10 @@ TEST_CASE("Green: reproduction very close to faces, their planes, edges and vert
 TEST_CASE("Green: points outside the cage are reported and extended through a face", "[coords]") {
   const Mesh cage = cagelab_test::icosphere(2);
   Eigen::MatrixXd X(4, 3);
-  X << 0, 0, 1.3,  // beyond a face, in its outward prism
+  X << 0, 0, 1.3,       // beyond a face, in its outward prism
       0.2, 0.1, -1.05,  //
-      2.0, 2.0, 2.0,  // far away
-      0.0, 0.0, 0.2;  // inside
+      2.0, 2.0, 2.0,    // far away
+      0.0, 0.0, 0.2;    // inside
   const GC g = green(X, cage);
   REQUIRE(g.status.warnings.size() == 1);
   CHECK(g.status.warnings[0].find("3 of 4") != std::string::npos);

@@ -64,7 +64,8 @@ TEST_CASE("lbc: every weighting scheme gives coordinates; the schemes differ", "
   const Mesh cage = cagelab_test::box();
   const Eigen::MatrixXd V = cagelab_test::points_inside(cage, 60, 4);
   Eigen::MatrixXd first;
-  for (LbcWeighting w : {LbcWeighting::Constant, LbcWeighting::Linear, LbcWeighting::Square, LbcWeighting::SquareRoot}) {
+  for (LbcWeighting w :
+       {LbcWeighting::Constant, LbcWeighting::Linear, LbcWeighting::Square, LbcWeighting::SquareRoot}) {
     CAPTURE(int(w));
     Eigen::MatrixXd W;
     REQUIRE(cagelab::local_barycentric_coordinates(V, cage, 16, w, W, {}, 2).ok);

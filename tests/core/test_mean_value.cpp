@@ -199,7 +199,8 @@ TEST_CASE("corner gather: each cage vertex gets the sum of its corners' values",
     for (long f = 0; f < nf; ++f) expected[static_cast<size_t>(F(f, k))] += values[static_cast<size_t>(k * nf + f)];
   for (double e : expected) total += e;
   const double sum = gather.gather(values.data(), got.data());
-  for (long j = 0; j < nc; ++j) CHECK(got[static_cast<size_t>(j)] == Approx(expected[static_cast<size_t>(j)]).margin(1e-14));
+  for (long j = 0; j < nc; ++j)
+    CHECK(got[static_cast<size_t>(j)] == Approx(expected[static_cast<size_t>(j)]).margin(1e-14));
   CHECK(got[static_cast<size_t>(nc - 1)] == 0.0);
   CHECK(sum == Approx(total).margin(1e-12));
 }

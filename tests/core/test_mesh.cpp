@@ -3,13 +3,13 @@
 
 #include "cagelab/mesh.h"
 
-using cagelab::BoundingBox;
 using cagelab::bbox_diagonal;
 using cagelab::bounding_box;
+using cagelab::BoundingBox;
 
 TEST_CASE("bounding_box of a point set holds its extreme coordinates", "[mesh]") {
   Eigen::MatrixXd V(3, 3);
-  V << 1, -2, 3,  //
+  V << 1, -2, 3,   //
       -4, 5, 0.5,  //
       2, 0, -6;
   const BoundingBox b = bounding_box(V);

@@ -137,8 +137,7 @@ TEST_CASE("quad mean value: a cage without quads gives mean value coordinates bi
   }
 }
 
-TEST_CASE("quad mean value: partition of unity, linear precision and values on the cage at every scale",
-          "[coords]") {
+TEST_CASE("quad mean value: partition of unity, linear precision and values on the cage at every scale", "[coords]") {
   for (const auto& c : qmvc_cages())
     for (double s : {1e-3, 1.0, 1e3}) {
       INFO(c.name << " at scale " << s);
@@ -242,7 +241,7 @@ TEST_CASE("quad mean value: a degenerate quad is refused by name, W untouched", 
   };
   // Quad 2 of a cube moved onto four vertices of its own, so that only its shape changes.
   const Mesh cube = cagelab_test::quad_cube(1);
-  const auto with_quad = [&](const Eigen::Matrix<double, 4, 3>& P, const int (&k)[4]) {
+  const auto with_quad = [&](const Eigen::Matrix<double, 4, 3>& P, const int(&k)[4]) {
     Mesh m = cube;
     const int n = static_cast<int>(m.V.rows());
     m.V.conservativeResize(n + 4, 3);
@@ -259,7 +258,8 @@ TEST_CASE("quad mean value: a degenerate quad is refused by name, W untouched", 
   line << 0, 0, 0, 0.1, 0.2, 0.3, 0.2, 0.4, 0.6, 0.3, 0.6, 0.9;
   dart << 0, 0, 0, 1, 0, 0, 0.2, 0.2, 0, 0, 1, 0;  // reflex at its third corner: the bilinear map folds
   refused(with_quad(square, {0, 1, 1, 3}), "quad 2 (corners " + std::to_string(n) + " " + std::to_string(n + 1) + " " +
-                                               std::to_string(n + 1) + " " + std::to_string(n + 3) + ") repeats a corner");
+                                               std::to_string(n + 1) + " " + std::to_string(n + 3) +
+                                               ") repeats a corner");
   refused(with_quad(line, {0, 1, 2, 3}), "quad 2 (corners " + std::to_string(n) + " " + std::to_string(n + 1) + " " +
                                              std::to_string(n + 2) + " " + std::to_string(n + 3) + ") has no area");
   const Mesh folded = with_quad(dart, {0, 1, 2, 3});
@@ -279,7 +279,8 @@ TEST_CASE("quad mean value: cancelling leaves W untouched", "[coords]") {
   const Mesh cage = cagelab_test::quad_sphere(3, 1.0, 0.2);
   const Eigen::MatrixXd X = cagelab_test::points_inside(cage, 200, 4);
   Eigen::MatrixXd W = Eigen::MatrixXd::Constant(2, 2, 7.0);
-  const Status s = quad_mean_value_coordinates(X, cage, W, [](double f) { return f < 0.5; }, 1);
+  const Status s = quad_mean_value_coordinates(
+      X, cage, W, [](double f) { return f < 0.5; }, 1);
   CHECK(!s.ok);
   CHECK(s.message == "cancelled");
   CHECK(W == Eigen::MatrixXd::Constant(2, 2, 7.0));

@@ -27,7 +27,6 @@ const char* kTetra =
     "v 0 1 0\n"
     "v 0 0 1\n";
 
-
 bool same(const Mesh& a, const Mesh& b) {
   return a.V.rows() == b.V.rows() && a.F.rows() == b.F.rows() && a.V == b.V && a.F == b.F &&
          a.triangulated == b.triangulated && a.polygon_count == b.polygon_count;
@@ -50,7 +49,8 @@ TEST_CASE("OBJ: plain triangles keep vertex and face order", "[io]") {
 }
 
 TEST_CASE("OBJ: every face corner syntax gives the same faces", "[io]") {
-  const std::string head = std::string(kTetra) + "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvn 0 0 1\nvn 0 1 0\nvn 1 0 0\nvn 1 1 1\n";
+  const std::string head =
+      std::string(kTetra) + "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvn 0 0 1\nvn 0 1 0\nvn 1 0 0\nvn 1 1 1\n";
   const std::vector<std::string> faces = {
       "f 1 3 2\nf 1 2 4\n",
       "f 1/1 3/3 2/2\nf 1/1 2/2 4/4\n",
@@ -111,12 +111,12 @@ TEST_CASE("OBJ: coordinates are read exactly (same doubles as strtod)", "[io]") 
     uint64_t bits = rng();
     double d;
     std::memcpy(&d, &bits, 8);
-    if (vals.size() % 2 == 0) d = std::ldexp(u(rng), ex(rng));  // tiny and huge exponents
+    if (vals.size() % 2 == 0) d = std::ldexp(u(rng), ex(rng));                          // tiny and huge exponents
     if (std::isfinite(d) && std::abs(d) <= cagelab::kMaxCoordinate) vals.push_back(d);  // larger ones are refused
   }
-  vals.push_back(4.9406564584124654e-324);   // smallest subnormal
-  vals.push_back(2.2250738585072014e-308);   // smallest normal
-  vals.push_back(cagelab::kMaxCoordinate);   // largest accepted
+  vals.push_back(4.9406564584124654e-324);  // smallest subnormal
+  vals.push_back(2.2250738585072014e-308);  // smallest normal
+  vals.push_back(cagelab::kMaxCoordinate);  // largest accepted
   vals.push_back(-0.0);
   while (vals.size() % 3) vals.push_back(0.1);
   std::string text;
@@ -225,8 +225,8 @@ TEST_CASE("OBJ: a text parsed in pieces gives what one pass gives", "[io]") {
   const std::string t = kTetra;
   const std::vector<std::string> texts = {
       big,
-      big + "f 1 2 " + std::to_string(nv + 1) + "\n" + big,  // forward index out of range, found at the end
-      big + "v 1 2 zz\n" + big + "f 0 1 2\n",                // the first of two errors wins
+      big + "f 1 2 " + std::to_string(nv + 1) + "\n" + big,   // forward index out of range, found at the end
+      big + "v 1 2 zz\n" + big + "f 0 1 2\n",                 // the first of two errors wins
       big + "f 1 -" + std::to_string(nv + 1) + " 2\n" + big,  // relative index out of range, late
       t + "f 1 2 3\nf 1 2 4\n",
       t + "f 1 2 3\nf 1 2\n",

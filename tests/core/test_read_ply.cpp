@@ -28,14 +28,22 @@ void put(std::string& out, const std::string& type, double v, bool big) {
     n = sizeof x;
     std::memcpy(b, &x, n);
   };
-  if (type == "char" || type == "int8") store(static_cast<int8_t>(v));
-  else if (type == "uchar" || type == "uint8") store(static_cast<uint8_t>(v));
-  else if (type == "short" || type == "int16") store(static_cast<int16_t>(v));
-  else if (type == "ushort" || type == "uint16") store(static_cast<uint16_t>(v));
-  else if (type == "int" || type == "int32") store(static_cast<int32_t>(v));
-  else if (type == "uint" || type == "uint32") store(static_cast<uint32_t>(v));
-  else if (type == "float" || type == "float32") store(static_cast<float>(v));
-  else store(static_cast<double>(v));
+  if (type == "char" || type == "int8")
+    store(static_cast<int8_t>(v));
+  else if (type == "uchar" || type == "uint8")
+    store(static_cast<uint8_t>(v));
+  else if (type == "short" || type == "int16")
+    store(static_cast<int16_t>(v));
+  else if (type == "ushort" || type == "uint16")
+    store(static_cast<uint16_t>(v));
+  else if (type == "int" || type == "int32")
+    store(static_cast<int32_t>(v));
+  else if (type == "uint" || type == "uint32")
+    store(static_cast<uint32_t>(v));
+  else if (type == "float" || type == "float32")
+    store(static_cast<float>(v));
+  else
+    store(static_cast<double>(v));
   if (big) std::reverse(b, b + n);
   out.append(reinterpret_cast<const char*>(b), n);
 }
@@ -124,7 +132,7 @@ void check_ply_tetra(const Mesh& m) {
 
 TEST_CASE("PLY: every format, vertex type, count and index type", "[io]") {
   const std::vector<std::string> formats = {"ascii", "binary_little_endian", "binary_big_endian"};
-  const std::vector<std::string> vtypes = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+  const std::vector<std::string> vtypes = {"char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
                                            "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   const std::vector<std::string> itypes = {"char", "uchar", "short", "ushort", "int", "uint", "int8", "uint32"};
   for (const auto& f : formats) {
@@ -232,7 +240,8 @@ TEST_CASE("PLY: errors name the line or the element and byte offset; output unch
        "header declares 1000000000000 vertices"},
       {le.substr(0, le.size() - 3), "mem.ply: element 'face' 3 (byte offset "},
       {le.substr(0, data_start + 20), "vertices and 4 faces but only 20 bytes"},
-      {le.substr(0, data_start + 52), "mem.ply: element 'face' 0 (byte offset " + std::to_string(data_start + 48) + "): list of 3 entries runs past the end"},
+      {le.substr(0, data_start + 52), "mem.ply: element 'face' 0 (byte offset " + std::to_string(data_start + 48) +
+                                          "): list of 3 entries runs past the end"},
       {nan_le, "mem.ply: element 'vertex' 1 (byte offset " + std::to_string(data_start + 12) +
                    "): vertex coordinate is not finite"},
       {bad_index, "element 'face' 1 (byte offset " + std::to_string(data_start + 48 + 13) +

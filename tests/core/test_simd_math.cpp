@@ -24,7 +24,8 @@ TEST_CASE("atan2 matches the standard function within 2 ulp in all quadrants", "
   std::uniform_int_distribution<int> scale(-300, 300);
   double worst = 0;
   for (int i = 0; i < 2000000; ++i) {
-    const double y = std::ldexp(u(rng), i % 3 == 0 ? scale(rng) : 0), x = std::ldexp(u(rng), i % 5 == 0 ? scale(rng) : 0);
+    const double y = std::ldexp(u(rng), i % 3 == 0 ? scale(rng) : 0),
+                 x = std::ldexp(u(rng), i % 5 == 0 ? scale(rng) : 0);
     worst = std::max(worst, ulps(cagelab::simd::atan2(y, x), std::atan2(y, x)));
   }
   CHECK(worst <= 2.0);

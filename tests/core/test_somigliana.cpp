@@ -40,7 +40,8 @@ Eigen::MatrixXd deform(const SomigCoords& s, const Mesh& cage, const Eigen::Matr
 }
 
 Eigen::Matrix3d rotation() {
-  return (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()) * Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitZ()))
+  return (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()) *
+          Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitZ()))
       .toRotationMatrix();
 }
 
@@ -65,8 +66,13 @@ VecL<N> quad_adaptive(const Vec3L (&p)[3], const Vec3L (&l)[3], const Vec3L& x, 
   }
   const LD s15 = std::sqrt(LD(15));
   const LD p1 = (6 - s15) / 21, p2 = (6 + s15) / 21, w1 = (155 - s15) / 1200, w2 = (155 + s15) / 1200;
-  const LD pts[7][3] = {{LD(1) / 3, LD(1) / 3, LD(1) / 3}, {p1, p1, 1 - 2 * p1}, {p1, 1 - 2 * p1, p1}, {1 - 2 * p1, p1, p1},
-                        {p2, p2, 1 - 2 * p2}, {p2, 1 - 2 * p2, p2}, {1 - 2 * p2, p2, p2}};
+  const LD pts[7][3] = {{LD(1) / 3, LD(1) / 3, LD(1) / 3},
+                        {p1, p1, 1 - 2 * p1},
+                        {p1, 1 - 2 * p1, p1},
+                        {1 - 2 * p1, p1, p1},
+                        {p2, p2, 1 - 2 * p2},
+                        {p2, 1 - 2 * p2, p2},
+                        {1 - 2 * p2, p2, p2}};
   const LD wts[7] = {LD(9) / 40, w1, w1, w1, w2, w2, w2};
   const LD area = (p[1] - p[0]).cross(p[2] - p[0]).norm() / 2;
   VecL<N> sum = VecL<N>::Zero();
@@ -78,7 +84,8 @@ VecL<N> quad_adaptive(const Vec3L (&p)[3], const Vec3L (&l)[3], const Vec3L& x, 
 
 template <int N, class Fn>
 VecL<N> quad_face(const Mesh& cage, long f, const Vec3L& x, const Fn& fn, LD ratio) {
-  const Vec3L p[3] = {cage.V.row(cage.F(f, 0)).transpose().template cast<LD>(), cage.V.row(cage.F(f, 1)).transpose().template cast<LD>(),
+  const Vec3L p[3] = {cage.V.row(cage.F(f, 0)).transpose().template cast<LD>(),
+                      cage.V.row(cage.F(f, 1)).transpose().template cast<LD>(),
                       cage.V.row(cage.F(f, 2)).transpose().template cast<LD>()};
   const Vec3L l[3] = {Vec3L(1, 0, 0), Vec3L(0, 1, 0), Vec3L(0, 0, 1)};
   return quad_adaptive<N>(p, l, x, fn, ratio);
@@ -91,23 +98,27 @@ void traction_quadrature(const Mesh& cage, const Vec3L& x, std::vector<Eigen::Ma
   A.assign(static_cast<size_t>(cage.V.rows()), Eigen::Matrix<LD, 3, 3>::Zero());
   B = A;
   for (long f = 0; f < cage.F.rows(); ++f) {
-    const Vec3L a = cage.V.row(cage.F(f, 0)).transpose().cast<LD>(), b = cage.V.row(cage.F(f, 1)).transpose().cast<LD>(),
+    const Vec3L a = cage.V.row(cage.F(f, 0)).transpose().cast<LD>(),
+                b = cage.V.row(cage.F(f, 1)).transpose().cast<LD>(),
                 c = cage.V.row(cage.F(f, 2)).transpose().cast<LD>();
     const Vec3L n = (b - a).cross(c - a).normalized();
     // 3 corners × (A, B) × 9 entries.
-    const VecL<54> I = quad_face<54>(cage, f, x, [&](const Vec3L& y, const Vec3L& lam) {
-      const Vec3L r = y - x;
-      const LD rl = r.norm();
-      const Vec3L rh = r / rl;
-      const LD drdn = rh.dot(n), k = 1 / (rl * rl);
-      VecL<54> v;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          const LD ea = k * (drdn * (i == j) - (rh(i) * n(j) - rh(j) * n(i))), eb = k * 3 * drdn * rh(i) * rh(j);
-          for (int q = 0; q < 3; ++q) v(18 * q + 3 * i + j) = ea * lam(q), v(18 * q + 9 + 3 * i + j) = eb * lam(q);
-        }
-      return v;
-    }, LD(0.05));
+    const VecL<54> I = quad_face<54>(
+        cage, f, x,
+        [&](const Vec3L& y, const Vec3L& lam) {
+          const Vec3L r = y - x;
+          const LD rl = r.norm();
+          const Vec3L rh = r / rl;
+          const LD drdn = rh.dot(n), k = 1 / (rl * rl);
+          VecL<54> v;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+              const LD ea = k * (drdn * (i == j) - (rh(i) * n(j) - rh(j) * n(i))), eb = k * 3 * drdn * rh(i) * rh(j);
+              for (int q = 0; q < 3; ++q) v(18 * q + 3 * i + j) = ea * lam(q), v(18 * q + 9 + 3 * i + j) = eb * lam(q);
+            }
+          return v;
+        },
+        LD(0.05));
     for (int q = 0; q < 3; ++q)
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
@@ -178,22 +189,26 @@ TEST_CASE("Somigliana face integrals agree with quadrature in long double", "[co
   const Eigen::Vector3d a = cage.V.row(cage.F(f, 0)), b = cage.V.row(cage.F(f, 1)), c = cage.V.row(cage.F(f, 2));
   const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
   const std::vector<Eigen::Vector3d> points = {
-      (a + b + c) / 3 + 3.0 * n + Eigen::Vector3d(0.4, -0.2, 0.1),  // far
-      0.2 * a + 0.5 * b + 0.3 * c - 1e-3 * n,                        // just inside, over the face
+      (a + b + c) / 3 + 3.0 * n + Eigen::Vector3d(0.4, -0.2, 0.1),         // far
+      0.2 * a + 0.5 * b + 0.3 * c - 1e-3 * n,                              // just inside, over the face
       0.5 * a + 0.5 * b + 1e-3 * n + 2e-3 * (a + b - 2 * c).normalized(),  // near an edge, outside
-      1.4 * a - 0.2 * b - 0.2 * c,                                    // in the plane, outside the triangle
+      1.4 * a - 0.2 * b - 0.2 * c,                                         // in the plane, outside the triangle
       (a + b + c) / 3 - 0.3 * n};
   for (const auto& x : points) {
     double face[4], corner[27], omega;
     somigliana_detail::one_triangle(sc.faces[f], x.data(), false, 0.0, face, corner, omega);
     const Vec3L xl = x.cast<LD>(), nl = n.cast<LD>();
-    const VecL<4> I = quad_face<4>(cage, f, xl, [&](const Vec3L& y, const Vec3L&) {
-      const Vec3L r = y - xl;
-      const LD rl = r.norm();
-      VecL<4> v;
-      v << 1 / rl, r * (r.dot(nl) / (rl * rl * rl));
-      return v;
-    }, LD(0.03)) / (4 * LD(M_PI));
+    const VecL<4> I = quad_face<4>(
+                          cage, f, xl,
+                          [&](const Vec3L& y, const Vec3L&) {
+                            const Vec3L r = y - xl;
+                            const LD rl = r.norm();
+                            VecL<4> v;
+                            v << 1 / rl, r * (r.dot(nl) / (rl * rl * rl));
+                            return v;
+                          },
+                          LD(0.03)) /
+                      (4 * LD(M_PI));
     INFO("point " << x.transpose());
     CHECK(face[0] == Approx(static_cast<double>(I(0))).epsilon(1e-10));
     for (int d = 0; d < 3; ++d) CHECK(std::abs(face[1 + d] - static_cast<double>(I(1 + d))) < 1e-10 * face[0]);
@@ -217,7 +232,8 @@ TEST_CASE("Somigliana vertex weights agree with the traction kernel integrated b
     for (const double nu : {0.0, 0.35})
       for (long v = 0; v < cage.V.rows(); ++v) {
         const LD k = -1 / (8 * LD(M_PI) * (1 - LD(nu)));
-        const Eigen::Matrix3d Kq = (-k * ((1 - 2 * LD(nu)) * A[static_cast<size_t>(v)] + B[static_cast<size_t>(v)])).cast<double>();
+        const Eigen::Matrix3d Kq =
+            (-k * ((1 - 2 * LD(nu)) * A[static_cast<size_t>(v)] + B[static_cast<size_t>(v)])).cast<double>();
         INFO("nu " << nu << " point " << i << " vertex " << v);
         CHECK((vertex_matrix(s, cage.V.rows(), v, i, nu) - Kq).cwiseAbs().maxCoeff() < 1e-9);
       }
@@ -307,7 +323,8 @@ TEST_CASE("Somigliana coordinates of degenerate faces, bad input and cancel", "[
   CHECK_FALSE(somigliana_coordinates(Eigen::MatrixXd(0, 3), cage, W, Psi).ok);
   CHECK_FALSE(somigliana_coordinates(X, Mesh{}, W, Psi).ok);
   int calls = 0;
-  const Status st = somigliana_coordinates(X, cage, W, Psi, [&](double) { return ++calls < 2; }, 1);
+  const Status st = somigliana_coordinates(
+      X, cage, W, Psi, [&](double) { return ++calls < 2; }, 1);
   CHECK_FALSE(st.ok);
   CHECK(st.message == "cancelled");
   CHECK(W == W0);

@@ -81,7 +81,8 @@ void brute_force(const Mesh& cage, const Eigen::Vector3d& xd, int m, Eigen::Vect
               qu[d] = (1 - v) * (P[1][d] - P[0][d]) + v * (P[2][d] - P[3][d]);
               qv[d] = (1 - u) * (P[3][d] - P[0][d]) + u * (P[2][d] - P[1][d]);
             }
-            const R N[3] = {qu[1] * qv[2] - qu[2] * qv[1], qu[2] * qv[0] - qu[0] * qv[2], qu[0] * qv[1] - qu[1] * qv[0]};
+            const R N[3] = {qu[1] * qv[2] - qu[2] * qv[1], qu[2] * qv[0] - qu[0] * qv[2],
+                            qu[0] * qv[1] - qu[1] * qv[0]};
             const R ir = 1 / std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
             const R fp = w * (r[0] * N[0] + r[1] * N[1] + r[2] * N[2]) * ir * ir * ir, fs = w * ir;
             for (int k = 0; k < 4; ++k) acc[k] += B[k] * fp, acc[4 + k] += B[k] * fs;

@@ -18,8 +18,8 @@ using cagelab::Status;
 using cagelab::WeightsFile;
 namespace fs = std::filesystem;
 
-using cagelab_test::TempDir;
 using cagelab_test::bit_equal;
+using cagelab_test::TempDir;
 
 namespace {
 
@@ -42,8 +42,6 @@ Eigen::MatrixXd random_weights(unsigned seed, long rows, long cols) {
   }
   return W;
 }
-
-
 
 }  // namespace
 
@@ -98,8 +96,9 @@ TEST_CASE("weights: Green layout holds phi then psi and round-trips", "[io]") {
 }
 
 TEST_CASE("weights: the original tool's layout (6 decimals, trailing space) reads", "[io]") {
-  std::stringstream ss("0.250000 0.250000 0.250000 0.250000 \n1.000000 0.000000 -0.000000 0.000000 \r\n"
-                       "0.100000 0.200000 0.300000 0.400000 \n\n");
+  std::stringstream ss(
+      "0.250000 0.250000 0.250000 0.250000 \n1.000000 0.000000 -0.000000 0.000000 \r\n"
+      "0.100000 0.200000 0.300000 0.400000 \n\n");
   WeightsFile r;
   Status s = cagelab::read_weights(ss, "orig.txt", 3, 4, 4, r);
   REQUIRE(s.ok);
@@ -119,8 +118,9 @@ TEST_CASE("weights: wrong shapes and values fail with file:line and change nothi
       {"\n\n", "w.txt: empty weights file"},
       {row + row + row, "w.txt: 3 lines, expected 4 (one per character vertex)"},
       {row + row + row + row + row, "w.txt: 5 lines, expected 4"},
-      {"0.2 0.2 0.2 0.2 0.2\n", "w.txt:1: 5 values per line, expected 4 (one per cage vertex) or 9 (Green / Triquad Green: 4 phi + "
-                                "5 psi) or 56 (Somigliana: 36 phi + 20 psi)"},
+      {"0.2 0.2 0.2 0.2 0.2\n",
+       "w.txt:1: 5 values per line, expected 4 (one per cage vertex) or 9 (Green / Triquad Green: 4 phi + "
+       "5 psi) or 56 (Somigliana: 36 phi + 20 psi)"},
       {row + row + "0.5 0.5\n" + row, "w.txt:3: 2 values, expected 4"},
       {row + row + "0.5 0.5 0 0 0\n" + row, "w.txt:3: more than 4 values"},
       {row + "0.25 nan 0.25 0.25\n" + row + row, "w.txt:2: value 'nan' is not finite"},

@@ -17,8 +17,8 @@ using cagelab::Mesh;
 using cagelab::Status;
 namespace fs = std::filesystem;
 
-using cagelab_test::TempDir;
 using cagelab_test::bit_equal;
+using cagelab_test::TempDir;
 
 namespace {
 
@@ -69,7 +69,7 @@ TEST_CASE("write_mesh: every format reads back bit for bit", "[io]") {
     const char* name;
     cagelab::WriteOptions opt;
   };
-  const std::vector<Case> cases = {{"a.obj", {}},         {"a.off", {}},   {"a.ply", {true}},
+  const std::vector<Case> cases = {{"a.obj", {}},          {"a.off", {}},     {"a.ply", {true}},
                                    {"ascii.ply", {false}}, {"UPPER.OBJ", {}}, {"Mixed.Ply", {false}}};
   for (const Case& c : cases) {
     INFO(c.name);
@@ -137,7 +137,8 @@ TEST_CASE("write_mesh: refuses what could not be read back, and leaves no file",
   CHECK_THAT(cagelab::write_mesh(dir.file("bad.obj"), bad).message, Catch::Contains("bad.obj: face 2 has index 4"));
   bad = m;
   bad.V(1, 1) = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THAT(cagelab::write_mesh(dir.file("nan.ply"), bad).message, Catch::Contains("nan.ply: cannot write non-finite"));
+  CHECK_THAT(cagelab::write_mesh(dir.file("nan.ply"), bad).message,
+             Catch::Contains("nan.ply: cannot write non-finite"));
   CHECK(fs::is_empty(dir.path));
   Status s = cagelab::write_mesh(dir.file("missing_folder/a.obj"), m);
   CHECK_FALSE(s.ok);

@@ -31,12 +31,16 @@ namespace cagelab {
 inline Status solve_coordinate_grid(CoordKind kind, const Mesh& cage, const CoordParams& params, HarmonicGrid& out,
                                     const Progress& progress = {}, int threads = 0) {
   switch (kind) {
-    case CoordKind::Harmonic: return harmonic_grid_solve(cage, params.grid(), out, progress, threads);
-    case CoordKind::BoundedBiharmonic: return bbw_grid_solve(cage, params.grid(), out, progress, threads);
+    case CoordKind::Harmonic:
+      return harmonic_grid_solve(cage, params.grid(), out, progress, threads);
+    case CoordKind::BoundedBiharmonic:
+      return bbw_grid_solve(cage, params.grid(), out, progress, threads);
     case CoordKind::LocalBarycentric:
-      return lbc_grid_solve(cage, params.grid(), static_cast<LbcWeighting>(static_cast<int>(params[CoordParamId::Weighting])),
-                            out, progress, threads);
-    default: return Status::error(std::string("bind: ") + coord_kind_label(kind) + " coordinates are not solved on a grid");
+      return lbc_grid_solve(cage, params.grid(),
+                            static_cast<LbcWeighting>(static_cast<int>(params[CoordParamId::Weighting])), out, progress,
+                            threads);
+    default:
+      return Status::error(std::string("bind: ") + coord_kind_label(kind) + " coordinates are not solved on a grid");
   }
 }
 
@@ -59,9 +63,9 @@ inline Status compute_coordinates(CoordKind kind, const Mesh& character, const M
     case CoordKind::Somigliana:
       return somigliana_coordinates(character.V, cage, W, Psi, progress, options.threads);
     case CoordKind::MaxEntropy:
-      return maximum_entropy_coordinates(character.V, cage,
-                                         static_cast<MaxEntropyPrior>(static_cast<int>(options.params[CoordParamId::Prior])),
-                                         W, progress, options.threads);
+      return maximum_entropy_coordinates(
+          character.V, cage, static_cast<MaxEntropyPrior>(static_cast<int>(options.params[CoordParamId::Prior])), W,
+          progress, options.threads);
     case CoordKind::MaxLikelihood:
       return maximum_likelihood_coordinates(character.V, cage, W, progress, options.threads);
     case CoordKind::BoundedBiharmonic:
@@ -138,8 +142,8 @@ inline Status bind(const Mesh& character, const Mesh& cage, CoordKind kind, Bind
                          " coordinates take triangles and quads: split those polygons first");
   // Face terms integrate against the outward normals: an inward cage would negate every weight.
   if (type->face_terms && binding_detail::signed_volume(cage.V, cage.F) < 0)
-    return Status::error(std::string("bind: the cage's faces point inward (negative enclosed volume); ") +
-                         type->label + " coordinates need an outward-oriented cage: flip it first");
+    return Status::error(std::string("bind: the cage's faces point inward (negative enclosed volume); ") + type->label +
+                         " coordinates need an outward-oriented cage: flip it first");
   s = binding_detail::compute_coordinates(kind, character, cage, options, b.W_, b.Psi_, progress);
   if (!s) return s;
   out = std::move(b);

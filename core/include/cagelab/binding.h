@@ -31,7 +31,7 @@
 namespace cagelab {
 
 struct BindOptions {
-  int threads = 0;      ///< worker threads; 0 = all hardware threads
+  int threads = 0;     ///< worker threads; 0 = all hardware threads
   CoordParams params;  ///< the parameters of the types that take them (coord_types.h)
 };
 
@@ -108,12 +108,12 @@ inline bool same_shape(const Eigen::MatrixXd& A, long rows, long cols) { return 
 class Binding {
  public:
   CoordKind kind() const { return kind_; }
-  long vertex_count() const { return static_cast<long>(W_.rows()); }      ///< #V of the bound character
-  long cage_vertex_count() const { return cage_.vertex_count(); }         ///< #C
-  long cage_face_count() const { return cage_.face_count(); }             ///< #CF (triangles)
-  const Mesh& cage() const { return cage_; }                              ///< the rest cage, with its quads
-  const Eigen::MatrixXd& rest_cage() const { return cage_.V; }            ///< #C×3
-  const Eigen::MatrixXi& cage_faces() const { return cage_.F; }           ///< #CF×3
+  long vertex_count() const { return static_cast<long>(W_.rows()); }  ///< #V of the bound character
+  long cage_vertex_count() const { return cage_.vertex_count(); }     ///< #C
+  long cage_face_count() const { return cage_.face_count(); }         ///< #CF (triangles)
+  const Mesh& cage() const { return cage_; }                          ///< the rest cage, with its quads
+  const Eigen::MatrixXd& rest_cage() const { return cage_.V; }        ///< #C×3
+  const Eigen::MatrixXi& cage_faces() const { return cage_.F; }       ///< #CF×3
   /// The parameters the binding was made with; those a type applies at deformation time (see
   /// binding_layout.h) can be changed without binding again.
   const CoordParams& params() const { return params_; }
@@ -161,16 +161,16 @@ class Binding {
   /// A binding from weights read from a file (see weights_io.h): W #V×Kw and Psi #V×Kp as
   /// binding_layout.h gives them for the cage (Psi empty for types without face terms). Fails when the
   /// shapes do not match the cage.
-  static Status from_weights(const Mesh& cage, CoordKind kind, Eigen::MatrixXd W, Eigen::MatrixXd Psi,
-                             Binding& out, const CoordParams& params = {}) {
+  static Status from_weights(const Mesh& cage, CoordKind kind, Eigen::MatrixXd W, Eigen::MatrixXd Psi, Binding& out,
+                             const CoordParams& params = {}) {
     if (kind == CoordKind::None) return Status::error("weights: no coordinate kind given");
     if (cage.V.rows() == 0 || cage.F.rows() == 0) return Status::error("weights: the cage is empty");
     if (W.rows() == 0) return Status::error("weights: no rows");
     const long kw = vertex_columns(kind, cage), kp = face_columns(kind, cage);
     if (W.cols() != kw)
       return Status::error("weights: " + std::to_string(W.cols()) + " columns for a cage of " +
-                           std::to_string(cage.V.rows()) + " vertices (" + coord_kind_label(kind) + " coordinates need " +
-                           std::to_string(kw) + ")");
+                           std::to_string(cage.V.rows()) + " vertices (" + coord_kind_label(kind) +
+                           " coordinates need " + std::to_string(kw) + ")");
     if (kp > 0) {
       if (Psi.rows() != W.rows() || Psi.cols() != kp)
         return Status::error(std::string("weights: ") + coord_kind_label(kind) + " coordinates need " +
@@ -404,9 +404,9 @@ class PosedCharacter {
   Mesh cage_;  // the rest cage
   CoordParams params_;
   long nv_ = 0, nc_ = 0, kw_ = 0, ncols_ = 0, ntiles_ = 0;
-  Eigen::MatrixXf tiles_;  // ntiles × (32 × ncols) floats, see above
-  Eigen::MatrixXf cols_;   // #V × ncols floats, column-major (the same values), for move_handles
-  Eigen::MatrixXd C_;      // current pose
+  Eigen::MatrixXf tiles_;               // ntiles × (32 × ncols) floats, see above
+  Eigen::MatrixXf cols_;                // #V × ncols floats, column-major (the same values), for move_handles
+  Eigen::MatrixXd C_;                   // current pose
   std::vector<DeformationTerm> terms_;  // its coefficients (deformation_terms.h)
   bool plain_ = true;                   // one identity term: V is its sum
   Eigen::MatrixXd S_;                   // #V × 3·#terms: each term's sum (unless plain_)

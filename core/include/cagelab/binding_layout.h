@@ -32,10 +32,14 @@ inline long vertex_columns(CoordKind kind, const Mesh& cage) {
 /// Kp: the columns of Psi (0 for types without face terms).
 inline long face_columns(CoordKind kind, const Mesh& cage) {
   switch (kind) {
-    case CoordKind::Green: return cage.face_count();
-    case CoordKind::TriquadGreen: return triquad_green_face_columns(cage);
-    case CoordKind::Somigliana: return somigliana_face_columns(cage);
-    default: return 0;
+    case CoordKind::Green:
+      return cage.face_count();
+    case CoordKind::TriquadGreen:
+      return triquad_green_face_columns(cage);
+    case CoordKind::Somigliana:
+      return somigliana_face_columns(cage);
+    default:
+      return 0;
   }
 }
 

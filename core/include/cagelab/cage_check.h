@@ -92,7 +92,8 @@ inline void count_topology(const Eigen::MatrixXi& F, long nv, int threads, CageR
   {
     std::vector<long> fill(first.begin(), first.end() - 1);
     for (long f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) corners[static_cast<size_t>(fill[static_cast<size_t>(F(f, k))]++)] = static_cast<int>(3 * f + k);
+      for (int k = 0; k < 3; ++k)
+        corners[static_cast<size_t>(fill[static_cast<size_t>(F(f, k))]++)] = static_cast<int>(3 * f + k);
   }
 
   struct Counts {
@@ -122,7 +123,7 @@ inline void count_topology(const Eigen::MatrixXi& F, long nv, int threads, CageR
         const int corner = corners[static_cast<size_t>(b + i)];
         const long f = corner / 3;
         if (i > 0 && corners[static_cast<size_t>(b + i - 1)] / 3 == f) continue;  // the face again (repeated corner)
-        for (int k = 0; k < 3; ++k) {  // the face's half-edges at v
+        for (int k = 0; k < 3; ++k) {                                             // the face's half-edges at v
           const int u = F(f, k), w = F(f, (k + 1) % 3);
           if (u == w || (u != v && w != v)) continue;
           sides.push_back({u == v ? w : u, static_cast<int>(i), u == v});
@@ -130,7 +131,8 @@ inline void count_topology(const Eigen::MatrixXi& F, long nv, int threads, CageR
       }
       std::sort(sides.begin(), sides.end(), [](const Side& p, const Side& q) { return p.x < q.x; });
       const auto find = [&](int x) {
-        while (parent[static_cast<size_t>(x)] != x) x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+        while (parent[static_cast<size_t>(x)] != x)
+          x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
         return x;
       };
       for (size_t i = 0; i < sides.size();) {
@@ -139,9 +141,12 @@ inline void count_topology(const Eigen::MatrixXi& F, long nv, int threads, CageR
         const size_t n = j - i;
         if (sides[i].x > v) {
           ++c.edges;
-          if (n == 1) ++c.boundary;
-          else if (n > 2) ++c.non_manifold;
-          else if (sides[i].out == sides[i + 1].out) ++c.inconsistent;
+          if (n == 1)
+            ++c.boundary;
+          else if (n > 2)
+            ++c.non_manifold;
+          else if (sides[i].out == sides[i + 1].out)
+            ++c.inconsistent;
         }
         if (n == 2) {
           const int p = find(sides[i].corner), q = find(sides[i + 1].corner);
@@ -187,7 +192,8 @@ inline CageReport check_cage(const Mesh& cage, int threads = 0) {
   const double diag = (hi - lo).norm();
   double vol6 = 0;
   // The checks run on the polygons: a quad's two triangles count as one face, its diagonal as no edge.
-  const Eigen::VectorXi quad_of = quad_layout_error(cage).empty() ? face_quads(cage) : Eigen::VectorXi::Constant(nf, -1);
+  const Eigen::VectorXi quad_of =
+      quad_layout_error(cage).empty() ? face_quads(cage) : Eigen::VectorXi::Constant(nf, -1);
   std::vector<char> quad_degenerate(static_cast<size_t>(cage.Q.rows()), 0);
   for (long f = 0; f < nf; ++f) {
     const Eigen::RowVector3d a = V.row(F(f, 0)) - o, b = V.row(F(f, 1)) - o, c = V.row(F(f, 2)) - o;
@@ -221,21 +227,27 @@ inline CageReport check_cage(const Mesh& cage, int threads = 0) {
 /// "118 vertices, 232 faces: closed, manifold, consistently oriented, outward".
 inline std::string cage_report_summary(const CageReport& r) {
   std::string s = std::to_string(r.vertices) + " vertices, " + std::to_string(r.faces) + " faces";
-  if (r.quads)
-    s += " (" + std::to_string(r.quads) + " quads, " + std::to_string(r.faces - r.quads) + " triangles)";
+  if (r.quads) s += " (" + std::to_string(r.quads) + " quads, " + std::to_string(r.faces - r.quads) + " triangles)";
   s += ": ";
   if (r.vertices == 0 || r.faces == 0) return s + "empty";
   s += r.closed ? "closed" : "open (" + std::to_string(r.boundary_edges) + " boundary edges)";
-  if (r.manifold) s += ", manifold";
+  if (r.manifold)
+    s += ", manifold";
   else
     s += ", non-manifold (" + std::to_string(r.non_manifold_edges) + " edges, " +
          std::to_string(r.non_manifold_vertices) + " vertices)";
   s += r.consistently_oriented ? ", consistently oriented"
                                : ", inconsistently oriented (" + std::to_string(r.inconsistent_edges) + " edges)";
   switch (r.orientation) {
-    case CageOrientation::Outward: s += ", outward"; break;
-    case CageOrientation::Inward: s += ", inward (flip it)"; break;
-    default: s += ", orientation unknown"; break;
+    case CageOrientation::Outward:
+      s += ", outward";
+      break;
+    case CageOrientation::Inward:
+      s += ", inward (flip it)";
+      break;
+    default:
+      s += ", orientation unknown";
+      break;
   }
   if (r.degenerate_faces) s += ", " + std::to_string(r.degenerate_faces) + " degenerate faces";
   if (r.unreferenced_vertices) s += ", " + std::to_string(r.unreferenced_vertices) + " unused vertices";
@@ -382,8 +394,8 @@ inline long count_outside(const Eigen::MatrixXd& V, const Mesh& cage, std::vecto
         for (long f = 0; f < nf; ++f) {
           double num, den;
           cage_detail::solid_angle_terms(t[f] - px, t[nf + f] - py, t[2 * nf + f] - pz, t[3 * nf + f] - px,
-                                         t[4 * nf + f] - py, t[5 * nf + f] - pz, t[6 * nf + f] - px,
-                                         t[7 * nf + f] - py, t[8 * nf + f] - pz, num, den);
+                                         t[4 * nf + f] - py, t[5 * nf + f] - pz, t[6 * nf + f] - px, t[7 * nf + f] - py,
+                                         t[8 * nf + f] - pz, num, den);
           sum += num != 0 ? cage_detail::fast_atan2(num, den) : 0.0;
         }
         const double w = sum / (2.0 * 3.141592653589793);

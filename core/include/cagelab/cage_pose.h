@@ -51,8 +51,8 @@ inline bool same_polygons(const Mesh& a, const Mesh& b) {
 
 inline Status check_cage_pose(const std::string& path, const Mesh& pose, const Mesh& cage) {
   if (pose.vertex_count() != cage.vertex_count())
-    return Status::error(path + ": the pose has " + std::to_string(pose.vertex_count()) + " vertices but the cage has " +
-                         std::to_string(cage.vertex_count()));
+    return Status::error(path + ": the pose has " + std::to_string(pose.vertex_count()) +
+                         " vertices but the cage has " + std::to_string(cage.vertex_count()));
   Status s;
   if (!same_polygons(pose, cage))
     s.warnings.push_back(path +

@@ -6,7 +6,8 @@
 namespace cagelab {
 
 /// Closest point to p on segment [a, b]; t is the parameter (0 at a).
-inline double closest_on_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double& t) {
+inline double closest_on_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                 double& t) {
   const Eigen::Vector3d ab = b - a;
   const double l2 = ab.squaredNorm();
   t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
@@ -16,7 +17,8 @@ inline double closest_on_segment(const Eigen::Vector3d& p, const Eigen::Vector3d
 /// Squared distance from p to triangle (a, b, c) and the barycentric coordinates (u, v, w) of the
 /// closest point (u + v + w = 1, all in [0, 1]). Region tests as in Ericson, "Real-Time Collision
 /// Detection" §5.1.5; degenerate triangles fall back to their edges.
-inline double closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double bary[3]) {
+inline double closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                        const Eigen::Vector3d& c, double bary[3]) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   const double area2 = ab.cross(ac).squaredNorm();

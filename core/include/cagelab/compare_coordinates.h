@@ -111,7 +111,8 @@ struct ComparisonGuarantee {
 
 inline std::array<ComparisonGuarantee, 3> comparison_guarantees(CoordKind kind) {
   const CoordType& t = coord_type(kind);
-  return {{{"non_negative", t.non_negative}, {"linear_precision", t.linear_precision}, {"interpolating", t.interpolating}}};
+  return {
+      {{"non_negative", t.non_negative}, {"linear_precision", t.linear_precision}, {"interpolating", t.interpolating}}};
 }
 
 /// What a comparison shows beyond its numbers, one sentence each: the types ranked by locality (the share
@@ -140,7 +141,8 @@ inline std::vector<std::string> comparison_notes(const std::vector<CoordComparis
     for (size_t i = 1; i < order.size(); ++i)
       if (order[i]->metrics.locality_support_share > best->metrics.locality_support_share)
         than += std::string(than.empty() ? "" : ", ") + coord_kind_name(order[i]->kind);
-    if (!than.empty()) notes.push_back(std::string(coord_kind_name(best->kind)) + " is the most local: more than " + than);
+    if (!than.empty())
+      notes.push_back(std::string(coord_kind_name(best->kind)) + " is the most local: more than " + than);
   }
   for (const CoordComparison& r : rows)
     if (coord_type(r.kind).linear_precision == Holds::No && !coord_type(r.kind).face_terms)

@@ -62,8 +62,9 @@ inline const std::array<CoordParam, static_cast<size_t>(CoordParamId::Count)>& c
        nullptr, true},
       {CoordParamId::Gamma, "gamma", "Bulging", "bulging: how much the volume swells where the cage stretches", 0, 10,
        0, 2, 0.0, false, nullptr, true},
-      {CoordParamId::Prior, "prior", "Prior", "prior of maximum entropy coordinates: area (tetrahedron area excess) or solid-angle", 0, 1, 0, 1, 0, true, "area solid-angle",
-       false},
+      {CoordParamId::Prior, "prior", "Prior",
+       "prior of maximum entropy coordinates: area (tetrahedron area excess) or solid-angle", 0, 1, 0, 1, 0, true,
+       "area solid-angle", false},
       {CoordParamId::Weighting, "weighting", "Weighting",
        "weighting of local barycentric coordinates' total variation by the geodesic distance d from each cage vertex: "
        "constant, linear (d), square (d², the paper's default) or square-root",
@@ -108,15 +109,15 @@ inline const char* holds_word(Holds h) {
 /// One coordinate type.
 struct CoordType {
   CoordKind kind;
-  const char* token;      ///< command-line and file name: "mvc"
-  const char* aliases;    ///< other accepted names, space-separated
-  const char* label;      ///< panel name: "Mean value"
-  const char* reference;  ///< the paper it implements
-  bool face_terms;        ///< has face columns Psi beside W (binding_layout.h gives their count)
-  bool on_grid;           ///< solved on a regular grid inside the cage
-  bool quads;             ///< integrates a cage's quads as bilinear patches (others use its triangles)
-  uint32_t params;        ///< bit i set: takes parameter CoordParamId(i)
-  Holds non_negative;     ///< W ≥ 0
+  const char* token;       ///< command-line and file name: "mvc"
+  const char* aliases;     ///< other accepted names, space-separated
+  const char* label;       ///< panel name: "Mean value"
+  const char* reference;   ///< the paper it implements
+  bool face_terms;         ///< has face columns Psi beside W (binding_layout.h gives their count)
+  bool on_grid;            ///< solved on a regular grid inside the cage
+  bool quads;              ///< integrates a cage's quads as bilinear patches (others use its triangles)
+  uint32_t params;         ///< bit i set: takes parameter CoordParamId(i)
+  Holds non_negative;      ///< W ≥ 0
   Holds linear_precision;  ///< reproduces the character at rest (and follows similarities of the cage)
   Holds interpolating;     ///< on the cage, the weights are the face's barycentric (hat) functions
   bool takes(CoordParamId id) const { return (params >> static_cast<unsigned>(id)) & 1u; }
@@ -127,15 +128,13 @@ inline constexpr uint32_t coord_param_bit(CoordParamId id) { return 1u << static
 inline const std::array<CoordType, 10>& coord_types() {
   static const std::array<CoordType, 10> types = {{
       {CoordKind::MeanValue, "mvc", "mean-value meanvalue", "Mean value",
-       "Ju, Schaefer, Warren: Mean Value Coordinates for Closed Triangular Meshes (SIGGRAPH 2005)", false, false, false, 0,
-       Holds::No, Holds::Exactly, Holds::Exactly},
-      {CoordKind::Green, "green", "gc", "Green",
-       "Lipman, Levin, Cohen-Or: Green Coordinates (SIGGRAPH 2008)", true, false, false, 0, Holds::No, Holds::Exactly,
-       Holds::No},
+       "Ju, Schaefer, Warren: Mean Value Coordinates for Closed Triangular Meshes (SIGGRAPH 2005)", false, false, false,
+       0, Holds::No, Holds::Exactly, Holds::Exactly},
+      {CoordKind::Green, "green", "gc", "Green", "Lipman, Levin, Cohen-Or: Green Coordinates (SIGGRAPH 2008)", true,
+       false, false, 0, Holds::No, Holds::Exactly, Holds::No},
       {CoordKind::Harmonic, "harmonic", "hc", "Harmonic",
-       "Joshi, Meyer, DeRose, Green, Sanocki: Harmonic Coordinates for Character Articulation (SIGGRAPH 2007)",
-       false, true, false, coord_param_bit(CoordParamId::Grid), Holds::Exactly, Holds::Approximately,
-       Holds::Approximately},
+       "Joshi, Meyer, DeRose, Green, Sanocki: Harmonic Coordinates for Character Articulation (SIGGRAPH 2007)", false,
+       true, false, coord_param_bit(CoordParamId::Grid), Holds::Exactly, Holds::Approximately, Holds::Approximately},
       {CoordKind::QuadMeanValue, "qmvc", "quad-mean-value", "Quad mean value",
        "Thiery, Memari, Boubekeur: Mean Value Coordinates for Quad Cages in 3D (SIGGRAPH Asia 2018)", false, false,
        true, 0, Holds::No, Holds::Exactly, Holds::Exactly},
@@ -155,8 +154,8 @@ inline const std::array<CoordType, 10>& coord_types() {
        Holds::Exactly, Holds::Exactly},
       // Bounded biharmonic weights reproduce constants only: not linearly precise.
       {CoordKind::BoundedBiharmonic, "bbw", "bounded-biharmonic", "Bounded biharmonic",
-       "Jacobson, Baran, Popovic, Sorkine: Bounded Biharmonic Weights for Real-Time Deformation (SIGGRAPH 2011)",
-       false, true, false, coord_param_bit(CoordParamId::Grid), Holds::Exactly, Holds::No, Holds::Approximately},
+       "Jacobson, Baran, Popovic, Sorkine: Bounded Biharmonic Weights for Real-Time Deformation (SIGGRAPH 2011)", false,
+       true, false, coord_param_bit(CoordParamId::Grid), Holds::Exactly, Holds::No, Holds::Approximately},
       {CoordKind::LocalBarycentric, "lbc", "local-barycentric", "Local barycentric",
        "Zhang, Deng, Liu, Patane, Bouaziz, Hormann, Liu: Local Barycentric Coordinates (SIGGRAPH Asia 2014)", false,
        true, false, coord_param_bit(CoordParamId::Grid) | coord_param_bit(CoordParamId::Weighting), Holds::Exactly,
@@ -238,8 +237,8 @@ inline std::string check_coord_param(CoordParamId id, double v) {
     return t;
   };
   if (!std::isfinite(v) || v < p.min || v > p.max || (p.integer && v != std::floor(v)))
-    return std::string(p.key) + " " + (std::isfinite(v) ? num(v) : std::string("(not finite)")) +
-           " is out of range (" + num(p.min) + "-" + num(p.max) + ")";
+    return std::string(p.key) + " " + (std::isfinite(v) ? num(v) : std::string("(not finite)")) + " is out of range (" +
+           num(p.min) + "-" + num(p.max) + ")";
   return {};
 }
 

@@ -127,7 +127,8 @@ inline Status export_frames(const KeyframeTrack& track, const Mesh& character, c
   wo.binary_ply = opt.binary_ply;
   const std::filesystem::path dir(opt.directory);
 
-  Mesh posed_character = with_positions(character, Eigen::MatrixXd()), posed_cage = with_positions(cage, Eigen::MatrixXd());
+  Mesh posed_character = with_positions(character, Eigen::MatrixXd()),
+       posed_cage = with_positions(cage, Eigen::MatrixXd());
   Eigen::MatrixXd C;
   if (!report(progress, 0.0)) return Status::error("cancelled");
   for (size_t f = 0; f < frames.size(); ++f) {

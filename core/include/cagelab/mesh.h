@@ -69,7 +69,7 @@ inline Eigen::VectorXi face_quads(const Mesh& m) {
 struct PolygonFace {
   int corners = 3;
   int v[4] = {0, 0, 0, 0};
-  int quad = -1;  ///< row of Mesh::Q, or -1 for a triangle
+  int quad = -1;           ///< row of Mesh::Q, or -1 for a triangle
   int first_triangle = 0;  ///< row of Mesh::F of the face (its first of two for a quad)
 };
 

@@ -167,8 +167,8 @@ inline Mesh character_rows(const Mesh& character, long r0, long r1) {
 /// `on_failure`, when given, is called once, on the failing worker, when a block fails: consumers that
 /// wait for each other (write_weights_streaming) stop waiting then.
 inline Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind kind, const BlockConsumer& consume,
-                             const Progress& progress = {}, const BindOptions& options = {},
-                             long block = kStreamBlock, const std::function<void()>& on_failure = {}) {
+                             const Progress& progress = {}, const BindOptions& options = {}, long block = kStreamBlock,
+                             const std::function<void()>& on_failure = {}) {
   const CoordType* type = find_coord_type(kind);
   if (!type) return Status::error("bind: no coordinate kind chosen");
   const bool grid_type = type->on_grid;  // solved once, then interpolated block by block
@@ -269,14 +269,14 @@ inline Status deform_streaming(const Mesh& character, const Mesh& cage, CoordKin
 /// weights_io.h, byte for byte what write_weights(path, W, Psi) writes after bind()) while computing:
 /// workers compute and format blocks in parallel, and the blocks are written in order, at most a few
 /// per thread waiting. Atomic: on failure or cancel no file is left (an existing one is unchanged).
-inline Status write_weights_streaming(const std::string& path, const Mesh& character, const Mesh& cage,
-                                      CoordKind kind, const Progress& progress = {}, const BindOptions& options = {}) {
+inline Status write_weights_streaming(const std::string& path, const Mesh& character, const Mesh& cage, CoordKind kind,
+                                      const Progress& progress = {}, const BindOptions& options = {}) {
   const long window = 2L * resolve_thread_count(options.threads);  // formatted blocks waiting at most
-  const long block = kStreamBlock / 4;  // a few MB of text per block for ~1000 columns
+  const long block = kStreamBlock / 4;                             // a few MB of text per block for ~1000 columns
   std::mutex mutex;
   std::condition_variable cv;
   std::map<long, std::string> waiting;  // formatted blocks not yet written, by block number
-  long next = 0;                         // the next block to write
+  long next = 0;                        // the next block to write
   bool writing = false;
   bool stopped = false;  // a block failed: the others stop waiting for it
   std::ostream* out = nullptr;
@@ -313,7 +313,8 @@ inline Status write_weights_streaming(const std::string& path, const Mesh& chara
           writing = false;
           return ok ? Status::success() : Status::error(path + ": write error");
         },
-        progress, options, block, [&] {
+        progress, options, block,
+        [&] {
           std::lock_guard<std::mutex> lock(mutex);
           stopped = true;
           cv.notify_all();

@@ -7,8 +7,8 @@
 ///   - types with face terms (Green): #C φ values and then #CF ψ values per line (W = Phi #V×#C, Psi
 ///     #V×#CF), so a saved binding reloads to the same deformation (the original tool dropped ψ).
 /// The reader tells the two apart by the column count (coord_types.h says which types have face terms)
-/// and rejects any other shape with a clear `file:line:` message. Values are written at full precision (shortest text that reads back to the
-/// same double), so write → read is bit for bit.
+/// and rejects any other shape with a clear `file:line:` message. Values are written at full precision (shortest text
+/// that reads back to the same double), so write → read is bit for bit.
 ///
 /// Sparse layout (../data/arm/arm_cage_cageWeights.txt): one `cage_vertex mesh_vertex weight` triple
 /// per line, zero-based indices; missing pairs are 0. Indices are range-checked and a pair that
@@ -56,7 +56,8 @@ struct WeightsLayout {
 /// The layout of every type of the table for `cage` (binding_layout.h), in table order.
 inline std::vector<WeightsLayout> weights_layouts(const Mesh& cage) {
   std::vector<WeightsLayout> l;
-  for (const CoordType& t : coord_types()) l.push_back({t.kind, vertex_columns(t.kind, cage), face_columns(t.kind, cage)});
+  for (const CoordType& t : coord_types())
+    l.push_back({t.kind, vertex_columns(t.kind, cage), face_columns(t.kind, cage)});
   return l;
 }
 
@@ -253,9 +254,9 @@ inline Status parse_sparse_weights(std::string_view d, const std::vector<size_t>
                               "cage vertex " + std::to_string(ci) + " out of range (" +
                                   std::to_string(n_cage_vertices) + " cage vertices)");
     if (vi < 0 || vi >= n_vertices)
-      return Status::error_at(name, ln,
-                              "mesh vertex " + std::to_string(vi) + " out of range (" + std::to_string(n_vertices) +
-                                  " vertices)");
+      return Status::error_at(
+          name, ln,
+          "mesh vertex " + std::to_string(vi) + " out of range (" + std::to_string(n_vertices) + " vertices)");
     return Status::success();
   };
   for (size_t i = 0; i < nlines; ++i) {
@@ -294,7 +295,8 @@ inline std::string expected_widths(const std::vector<WeightsLayout>& layouts, lo
     }
     const std::string part = std::string(coord_kind_label(l.kind));
     const std::string split = ": " + std::to_string(l.vertex_cols) + " phi + " + std::to_string(l.face_cols) + " psi";
-    if (it == widths.end()) widths.emplace_back(w, part + split);
+    if (it == widths.end())
+      widths.emplace_back(w, part + split);
     else if (it->second.find(part) == std::string::npos && it->second != "one per cage vertex") {
       const size_t colon = it->second.find(':');
       it->second.insert(colon, " / " + part);
@@ -441,8 +443,7 @@ inline Status read_weights(const std::string& path, long n_vertices, const Mesh&
 
 /// The same from a stream; `name` prefixes every message.
 inline Status read_weights(std::istream& in, const std::string& name, long n_vertices, long n_cage_vertices,
-                           long n_cage_faces, WeightsFile& out, CoordKind hint = CoordKind::None,
-                           int threads = 0) {
+                           long n_cage_faces, WeightsFile& out, CoordKind hint = CoordKind::None, int threads = 0) {
   std::string data;
   Status s = io_detail::read_stream_to_string(in, name, data);
   if (!s) return s;

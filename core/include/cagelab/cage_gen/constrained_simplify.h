@@ -145,8 +145,10 @@ class ConstrainedSimplifier {
     for (const auto& t : T) add_face(t);
     alive_vertices_ = 0;
     for (size_t v = 0; v < P_.size(); ++v) {
-      if (vf_[v].empty()) vertex_alive_[v] = 0;
-      else ++alive_vertices_;
+      if (vf_[v].empty())
+        vertex_alive_[v] = 0;
+      else
+        ++alive_vertices_;
     }
   }
 
@@ -188,7 +190,8 @@ class ConstrainedSimplifier {
         for (int w : neighbours(top.v)) push_edge(heap, top.v, w);
         if (++since_report >= 256) {
           since_report = 0;
-          const double done = static_cast<double>(start - alive_vertices_) / static_cast<double>(std::max(1L, start - target));
+          const double done =
+              static_cast<double>(start - alive_vertices_) / static_cast<double>(std::max(1L, start - target));
           if (!report(progress, std::min(1.0, done))) return false;
         }
       }
@@ -290,7 +293,8 @@ class ConstrainedSimplifier {
     face_alive_.push_back(1);
     face_mark_.push_back(0);
     for (int k = 0; k < 3; ++k) vf_[static_cast<size_t>(t[k])].push_back(id);
-    Eigen::Vector3d lo = P_[t[0]].cwiseMin(P_[t[1]]).cwiseMin(P_[t[2]]), hi = P_[t[0]].cwiseMax(P_[t[1]]).cwiseMax(P_[t[2]]);
+    Eigen::Vector3d lo = P_[t[0]].cwiseMin(P_[t[1]]).cwiseMin(P_[t[2]]),
+                    hi = P_[t[0]].cwiseMax(P_[t[1]]).cwiseMax(P_[t[2]]);
     int c0[3], c1[3];
     cell_range(lo, hi, c0, c1);
     for (int z = c0[2]; z <= c1[2]; ++z)
@@ -299,8 +303,9 @@ class ConstrainedSimplifier {
           auto& cell = hash_[static_cast<size_t>(x + cells_[0] * (y + static_cast<long>(cells_[1]) * z))];
           if (cell.size() >= 32 && cell.size() == cell.capacity()) {
             // Drop dead faces before growing.
-            cell.erase(std::remove_if(cell.begin(), cell.end(), [&](int f) { return !face_alive_[static_cast<size_t>(f)]; }),
-                       cell.end());
+            cell.erase(
+                std::remove_if(cell.begin(), cell.end(), [&](int f) { return !face_alive_[static_cast<size_t>(f)]; }),
+                cell.end());
           }
           cell.push_back(id);
         }

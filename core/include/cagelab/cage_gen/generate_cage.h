@@ -45,11 +45,11 @@ struct CageGenOptions {
 
 /// What generate_cage did, stage by stage (seconds), and what it measured on the result.
 struct CageGenStats {
-  int resolution = 0;          ///< voxels along the longest side
-  double voxel_size = 0;       ///< in world units
-  double closing_radius = 0;   ///< in voxels
-  double offset = 0;           ///< in world units
-  long surface_vertices = 0;   ///< vertices of the voxel boundary before simplification
+  int resolution = 0;         ///< voxels along the longest side
+  double voxel_size = 0;      ///< in world units
+  double closing_radius = 0;  ///< in voxels
+  double offset = 0;          ///< in world units
+  long surface_vertices = 0;  ///< vertices of the voxel boundary before simplification
   double voxelise_seconds = 0, close_seconds = 0, extract_seconds = 0, simplify_seconds = 0, fit_seconds = 0,
          check_seconds = 0;
   CageValidity validity;
@@ -63,7 +63,8 @@ inline int default_cage_resolution(long vertices) {
 namespace cage_gen_detail {
 
 inline Status check_input(const Mesh& character, const CageGenOptions& opt) {
-  if (character.V.rows() == 0 || character.F.rows() == 0) return Status::error("the character is empty: nothing to cage");
+  if (character.V.rows() == 0 || character.F.rows() == 0)
+    return Status::error("the character is empty: nothing to cage");
   if (character.V.cols() != 3 || character.F.cols() != 3) return Status::error("the character is not a triangle mesh");
   if (!character.V.allFinite()) return Status::error("the character has non-finite (NaN or infinite) coordinates");
   for (Eigen::Index f = 0; f < character.F.rows(); ++f)
@@ -201,7 +202,8 @@ inline Status generate_cage_at(const Mesh& character, const CageGenOptions& opt,
 
   Mesh out;
   simplifier.result(out.V, out.F);
-  for (Eigen::Index v = 0; v < out.V.rows(); ++v) out.V.row(v) = (g.origin + g.h * out.V.row(v).transpose()).transpose();
+  for (Eigen::Index v = 0; v < out.V.rows(); ++v)
+    out.V.row(v) = (g.origin + g.h * out.V.row(v).transpose()).transpose();
   out.polygon_count = out.F.rows();
 
   // 6. Check.

@@ -45,8 +45,10 @@ inline int expansion_sum(int elen, const double* e, int flen, const double* f, d
   // Merge by magnitude, then accumulate with two_sum (a simple, always exact variant).
   while (i < elen || j < flen) {
     double next;
-    if (j >= flen || (i < elen && std::abs(e[i]) < std::abs(f[j]))) next = e[i++];
-    else next = f[j++];
+    if (j >= flen || (i < elen && std::abs(e[i]) < std::abs(f[j])))
+      next = e[i++];
+    else
+      next = f[j++];
     if (!have) {
       q = next;
       have = true;
@@ -156,7 +158,8 @@ inline double orient3d_exact(const double* a, const double* b, const double* c, 
 inline int orient2d(const double* a, const double* b, const double* c) {
   const double l = (b[0] - a[0]) * (c[1] - a[1]), r = (b[1] - a[1]) * (c[0] - a[0]);
   const double det = l - r;
-  const double bound = (3.0 + 16.0 * predicates_detail::kEpsilon) * predicates_detail::kEpsilon * (std::abs(l) + std::abs(r));
+  const double bound =
+      (3.0 + 16.0 * predicates_detail::kEpsilon) * predicates_detail::kEpsilon * (std::abs(l) + std::abs(r));
   if (det > bound) return 1;
   if (-det > bound) return -1;
   const double* pts[3] = {a, b, c};
@@ -191,9 +194,12 @@ namespace predicates_detail {
 /// The two coordinates kept when projecting coplanar points along the normal's largest axis.
 inline void drop_axis(const double* n, int& i, int& j) {
   const double ax = std::abs(n[0]), ay = std::abs(n[1]), az = std::abs(n[2]);
-  if (ax >= ay && ax >= az) i = 1, j = 2;
-  else if (ay >= az) i = 2, j = 0;
-  else i = 0, j = 1;
+  if (ax >= ay && ax >= az)
+    i = 1, j = 2;
+  else if (ay >= az)
+    i = 2, j = 0;
+  else
+    i = 0, j = 1;
 }
 
 struct P2 {
@@ -210,8 +216,7 @@ inline bool segments_meet_2d(const P2& a, const P2& b, const P2& c, const P2& d)
     return std::min(p.v[0], q.v[0]) <= r.v[0] && r.v[0] <= std::max(p.v[0], q.v[0]) &&
            std::min(p.v[1], q.v[1]) <= r.v[1] && r.v[1] <= std::max(p.v[1], q.v[1]);
   };
-  return (o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) || (o3 == 0 && on(c, d, a)) ||
-         (o4 == 0 && on(c, d, b));
+  return (o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) || (o3 == 0 && on(c, d, a)) || (o4 == 0 && on(c, d, b));
 }
 
 /// Closed 2D point-in-triangle.
@@ -229,7 +234,8 @@ inline bool triangles_meet_2d(const P2 t[3], const P2 s[3]) {
 }
 
 /// The closed segment [p, q] meets the closed triangle (a, b, c), not all four coplanar.
-inline bool segment_meets_triangle(const double* p, const double* q, const double* a, const double* b, const double* c) {
+inline bool segment_meets_triangle(const double* p, const double* q, const double* a, const double* b,
+                                   const double* c) {
   const int s1 = orient3d(a, b, c, p), s2 = orient3d(a, b, c, q);
   if (s1 * s2 > 0) return false;
   if (s1 == 0 && s2 == 0) {
@@ -257,9 +263,11 @@ inline void normal_of(const double* a, const double* b, const double* c, double*
 /// Whether the closed triangles t = (t0, t1, t2) and s = (s0, s1, s2) share a point (exact).
 inline bool triangles_intersect(const double* const t[3], const double* const s[3]) {
   using namespace predicates_detail;
-  const int o[3] = {orient3d(s[0], s[1], s[2], t[0]), orient3d(s[0], s[1], s[2], t[1]), orient3d(s[0], s[1], s[2], t[2])};
+  const int o[3] = {orient3d(s[0], s[1], s[2], t[0]), orient3d(s[0], s[1], s[2], t[1]),
+                    orient3d(s[0], s[1], s[2], t[2])};
   if ((o[0] > 0 && o[1] > 0 && o[2] > 0) || (o[0] < 0 && o[1] < 0 && o[2] < 0)) return false;
-  const int r[3] = {orient3d(t[0], t[1], t[2], s[0]), orient3d(t[0], t[1], t[2], s[1]), orient3d(t[0], t[1], t[2], s[2])};
+  const int r[3] = {orient3d(t[0], t[1], t[2], s[0]), orient3d(t[0], t[1], t[2], s[1]),
+                    orient3d(t[0], t[1], t[2], s[2])};
   if ((r[0] > 0 && r[1] > 0 && r[2] > 0) || (r[0] < 0 && r[1] < 0 && r[2] < 0)) return false;
   if (o[0] == 0 && o[1] == 0 && o[2] == 0) {
     double n[3];

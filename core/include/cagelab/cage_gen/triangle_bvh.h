@@ -22,7 +22,9 @@ struct Box3 {
     lo = lo.cwiseMin(b.lo);
     hi = hi.cwiseMax(b.hi);
   }
-  bool overlaps(const Box3& b) const { return (lo.array() <= b.hi.array()).all() && (b.lo.array() <= hi.array()).all(); }
+  bool overlaps(const Box3& b) const {
+    return (lo.array() <= b.hi.array()).all() && (b.lo.array() <= hi.array()).all();
+  }
   /// Squared distance from p to the box (0 inside).
   double distance2(const Eigen::Vector3d& p) const {
     const Eigen::Vector3d d = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
@@ -163,7 +165,8 @@ class TriangleBvh {
   };
 
   // Fills node `slot` with the triangles order_[begin, end); its two children go next to each other.
-  void build(int slot, int begin, int end, const std::vector<Box3>& boxes, const std::vector<Eigen::Vector3d>& centres) {
+  void build(int slot, int begin, int end, const std::vector<Box3>& boxes,
+             const std::vector<Eigen::Vector3d>& centres) {
     Box3 box, cbox;
     for (int i = begin; i < end; ++i) {
       box.add(boxes[static_cast<size_t>(order_[static_cast<size_t>(i)])]);

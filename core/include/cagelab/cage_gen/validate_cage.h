@@ -68,11 +68,13 @@ inline Status check_generated_cage(const Mesh& character, const Mesh& cage, long
       long local = 0;
       for (long f = f0; f < f1; ++f) {
         const Eigen::Vector3i a = cage.F.row(f).transpose();
-        const Eigen::Vector3d A[3] = {C[static_cast<size_t>(a(0))], C[static_cast<size_t>(a(1))], C[static_cast<size_t>(a(2))]};
+        const Eigen::Vector3d A[3] = {C[static_cast<size_t>(a(0))], C[static_cast<size_t>(a(1))],
+                                      C[static_cast<size_t>(a(2))]};
         cage_bvh.near_triangle(A[0], A[1], A[2], 0.0, [&](int g) {
           if (g <= f) return true;
           const Eigen::Vector3i b = cage.F.row(g).transpose();
-          const Eigen::Vector3d B[3] = {C[static_cast<size_t>(b(0))], C[static_cast<size_t>(b(1))], C[static_cast<size_t>(b(2))]};
+          const Eigen::Vector3d B[3] = {C[static_cast<size_t>(b(0))], C[static_cast<size_t>(b(1))],
+                                        C[static_cast<size_t>(b(2))]};
           if (faces_meet(a, A, b, B)) ++local;
           return true;
         });
@@ -112,8 +114,9 @@ inline Status check_generated_cage(const Mesh& character, const Mesh& cage, long
     std::vector<double> best(static_cast<size_t>(nt), std::numeric_limits<double>::infinity());
     parallel_blocks(character.V.rows(), 1024, nt, no_progress(), [&](long v0, long v1, int w) {
       for (long v = v0; v < v1; ++v)
-        best[static_cast<size_t>(w)] = std::min(best[static_cast<size_t>(w)],
-                                                cage_bvh.distance2(character.V.row(v).transpose(), best[static_cast<size_t>(w)]));
+        best[static_cast<size_t>(w)] =
+            std::min(best[static_cast<size_t>(w)],
+                     cage_bvh.distance2(character.V.row(v).transpose(), best[static_cast<size_t>(w)]));
     });
     out.clearance = std::sqrt(*std::min_element(best.begin(), best.end()));
   }
@@ -123,13 +126,13 @@ inline Status check_generated_cage(const Mesh& character, const Mesh& cage, long
     out.mean_distance = sum / static_cast<double>(std::max<Eigen::Index>(1, cage.V.rows()));
   }
   if (out.outside > 0)
-    return Status::error(std::to_string(out.outside) + " character vertices lie outside the generated cage: "
+    return Status::error(std::to_string(out.outside) +
+                         " character vertices lie outside the generated cage: "
                          "try a finer --resolution");
   if (out.crossings > 0)
     return Status::error("character triangles cross the generated cage (" + std::to_string(out.crossings) +
                          " pairs): try a finer --resolution");
-  if (!(out.clearance > 0))
-    return Status::error("generated cage touches the character: try a larger --offset");
+  if (!(out.clearance > 0)) return Status::error("generated cage touches the character: try a larger --offset");
   if (target > 0) {
     const long n = cage.V.rows();
     if (4 * n > 5 * target)

@@ -107,7 +107,7 @@ inline void edt_line(const float* f, int n, float* out, std::vector<int>& v, std
 
 /// Squared distance (in voxels) from each voxel centre to the nearest voxel with mask != 0.
 inline std::vector<float> squared_distance_transform(const VoxelGrid& g, const std::vector<uint8_t>& mask,
-                                                      int threads) {
+                                                     int threads) {
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> d(static_cast<size_t>(g.size()));
   for (long i = 0; i < g.size(); ++i) d[static_cast<size_t>(i)] = mask[static_cast<size_t>(i)] ? 0.0f : inf;
@@ -156,7 +156,8 @@ inline std::vector<uint8_t> touched_voxels(const VoxelGrid& g, const Eigen::Matr
           for (int i = ilo; i <= ihi; ++i) {
             uint8_t& m = mark[static_cast<size_t>(g.index(i, j, k))];
             if (m) continue;
-            if (single || triangle_meets_box(a, b, c, Eigen::Vector3d(i, j, k), Eigen::Vector3d(i + 1, j + 1, k + 1), 1e-7))
+            if (single ||
+                triangle_meets_box(a, b, c, Eigen::Vector3d(i, j, k), Eigen::Vector3d(i + 1, j + 1, k + 1), 1e-7))
               m = 1;
           }
     }
@@ -172,8 +173,8 @@ inline std::vector<uint8_t> touched_voxels(const VoxelGrid& g, const Eigen::Matr
 
 /// Labels the 6-connected components of the voxels with mask == value (others get -1); returns the
 /// number of components.
-inline int label_components(const VoxelGrid& g, const std::vector<uint8_t>& mask, uint8_t value, std::vector<int>& label,
-                            bool face_connected = true) {
+inline int label_components(const VoxelGrid& g, const std::vector<uint8_t>& mask, uint8_t value,
+                            std::vector<int>& label, bool face_connected = true) {
   label.assign(static_cast<size_t>(g.size()), -1);
   int count = 0;
   std::vector<long> stack;
@@ -249,7 +250,8 @@ inline std::vector<uint8_t> inside_voxels(const VoxelGrid& g, const std::vector<
   std::vector<std::array<int, 3>> blocks;
   for (int k = std::max(0, static_cast<int>(glo(2))); k <= std::min(g.nz - 1, static_cast<int>(ghi(2))); k += stride)
     for (int j = std::max(0, static_cast<int>(glo(1))); j <= std::min(g.ny - 1, static_cast<int>(ghi(1))); j += stride)
-      for (int i = std::max(0, static_cast<int>(glo(0))); i <= std::min(g.nx - 1, static_cast<int>(ghi(0))); i += stride) {
+      for (int i = std::max(0, static_cast<int>(glo(0))); i <= std::min(g.nx - 1, static_cast<int>(ghi(0)));
+           i += stride) {
         bool any = false;
         for (int c = 0; c < cells && !any; ++c) {
           int a, b, d;
@@ -270,7 +272,8 @@ inline std::vector<uint8_t> inside_voxels(const VoxelGrid& g, const std::vector<
   voxel_detail::split_range(static_cast<long>(blocks.size()), threads, [&](long b0, long b1) {
     const double* t = T.data();
     for (long b = b0; b < b1; ++b) {
-      const double px = blocks[static_cast<size_t>(b)][0] + 0.5 * stride, py = blocks[static_cast<size_t>(b)][1] + 0.5 * stride,
+      const double px = blocks[static_cast<size_t>(b)][0] + 0.5 * stride,
+                   py = blocks[static_cast<size_t>(b)][1] + 0.5 * stride,
                    pz = blocks[static_cast<size_t>(b)][2] + 0.5 * stride;
       double sum = 0;
 #pragma omp simd reduction(+ : sum)
@@ -335,7 +338,8 @@ inline void make_boundary_manifold(const VoxelGrid& g, std::vector<uint8_t>& sol
     for (const auto& b : todo) {
       queued[static_cast<size_t>(g.index(b[0], b[1], b[2]))] = 0;
       if (!block_is_critical(g, solid, b[0], b[1], b[2])) continue;
-      for (int c = 0; c < 8; ++c) solid[static_cast<size_t>(g.index(b[0] + (c & 1), b[1] + ((c >> 1) & 1), b[2] + (c >> 2)))] = 1;
+      for (int c = 0; c < 8; ++c)
+        solid[static_cast<size_t>(g.index(b[0] + (c & 1), b[1] + ((c >> 1) & 1), b[2] + (c >> 2)))] = 1;
       // The blocks that share a voxel with this one may have become critical.
       for (int dk = -1; dk <= 1; ++dk)
         for (int dj = -1; dj <= 1; ++dj)
@@ -364,7 +368,8 @@ inline VoxelGrid coarsen(const VoxelGrid& g, const std::vector<uint8_t>& mask, i
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
-        if (mask[static_cast<size_t>(g.index(i, j, k))]) out[static_cast<size_t>(c.index(i / factor, j / factor, k / factor))] = 1;
+        if (mask[static_cast<size_t>(g.index(i, j, k))])
+          out[static_cast<size_t>(c.index(i / factor, j / factor, k / factor))] = 1;
   return c;
 }
 

@@ -132,8 +132,7 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
   boundary_rows(sys, E, Cb);
   const SpMatR Et = E.transpose();
   // f = Aᵀ r − Eᵀ c: the linear term of ½‖A x − r‖² + ½‖E x + c‖².
-  const Eigen::SparseMatrix<double> F =
-      Eigen::SparseMatrix<double>(A) * sys.R - Eigen::SparseMatrix<double>(Et) * Cb;
+  const Eigen::SparseMatrix<double> F = Eigen::SparseMatrix<double>(A) * sys.R - Eigen::SparseMatrix<double>(Et) * Cb;
   Multigrid mg;  // one sweep: with one CG step per x-update a cheaper V-cycle serves as well
   const Status ms = shifted_multigrid(sys, A, std::sqrt(rho), 1, kBbwName, mg);
   if (!ms) return ms;

@@ -28,7 +28,8 @@ class CornerGather {
     group_start_.assign(static_cast<size_t>(groups + 1), 0);
     for (long g = 0; g < groups; ++g) {
       size_t len = 0;
-      for (long j = g * kLanes; j < std::min(nc, (g + 1) * kLanes); ++j) len = std::max(len, lists[static_cast<size_t>(j)].size());
+      for (long j = g * kLanes; j < std::min(nc, (g + 1) * kLanes); ++j)
+        len = std::max(len, lists[static_cast<size_t>(j)].size());
       group_start_[static_cast<size_t>(g + 1)] = group_start_[static_cast<size_t>(g)] + static_cast<int>(len);
     }
     index_.assign(static_cast<size_t>(group_start_.back()) * kLanes, zero_);
@@ -36,7 +37,8 @@ class CornerGather {
       for (long j = g * kLanes; j < std::min(nc, (g + 1) * kLanes); ++j) {
         const auto& list = lists[static_cast<size_t>(j)];
         for (size_t s = 0; s < list.size(); ++s)
-          index_[(static_cast<size_t>(group_start_[static_cast<size_t>(g)]) + s) * kLanes + static_cast<size_t>(j - g * kLanes)] = list[s];
+          index_[(static_cast<size_t>(group_start_[static_cast<size_t>(g)]) + s) * kLanes +
+                 static_cast<size_t>(j - g * kLanes)] = list[s];
       }
   }
 

@@ -48,26 +48,27 @@ namespace cagelab {
 /// Cage data laid out for the Green kernel: one array per per-face quantity.
 struct GreenCage {
   long nc = 0, nf = 0;
-  double scale = 0;               ///< bounding-box diagonal of the cage
-  std::vector<double> p[9];       ///< corner k coordinate d: p[3k+d][f]
-  std::vector<double> n[3];       ///< unit outward normal
-  std::vector<double> t[9];       ///< unit tangent of edge k (opposite corner k, from corner k+1 to k+2): t[3k+d]
-  std::vector<double> m[9];       ///< in-plane outward normal of edge k: t_k × n
-  std::vector<double> g[3];       ///< |e_k| / (2·area) / (4π)
-  std::vector<double> M[6];       ///< g_j (m_j·m_k) (with g's 1/(4π)) for (j,k) = (0,1) (0,2) (1,0) (1,2) (2,0) (2,1)
-  std::vector<double> two_area;   ///< 2·area
+  double scale = 0;              ///< bounding-box diagonal of the cage
+  std::vector<double> p[9];      ///< corner k coordinate d: p[3k+d][f]
+  std::vector<double> n[3];      ///< unit outward normal
+  std::vector<double> t[9];      ///< unit tangent of edge k (opposite corner k, from corner k+1 to k+2): t[3k+d]
+  std::vector<double> m[9];      ///< in-plane outward normal of edge k: t_k × n
+  std::vector<double> g[3];      ///< |e_k| / (2·area) / (4π)
+  std::vector<double> M[6];      ///< g_j (m_j·m_k) (with g's 1/(4π)) for (j,k) = (0,1) (0,2) (1,0) (1,2) (2,0) (2,1)
+  std::vector<double> two_area;  ///< 2·area
   std::vector<double> floor1, floor2;  ///< underflow guards ~1e-200 of the face size (lengths, lengths²)
-  std::vector<double> H[3];       ///< height of the triangle over edge k (2·area / |e_k|)
-  std::vector<double> tau[3];     ///< t_k · (corner k − start of edge k)
+  std::vector<double> H[3];            ///< height of the triangle over edge k (2·area / |e_k|)
+  std::vector<double> tau[3];          ///< t_k · (corner k − start of edge k)
   std::vector<int> corner[3];
-  CornerGather corners;           ///< sums the per-corner φ terms into the cage vertices
+  CornerGather corners;  ///< sums the per-corner φ terms into the cage vertices
   Eigen::MatrixXd C;
   Eigen::MatrixXi F;
 
   GreenCage() = default;
   GreenCage(const Eigen::MatrixXd& C_, const Eigen::MatrixXi& F_) : nc(C_.rows()), nf(F_.rows()), C(C_), F(F_) {
     scale = bbox_diagonal(C);
-    for (auto* arr : {p, t, m}) for (int i = 0; i < 9; ++i) arr[i].resize(nf);
+    for (auto* arr : {p, t, m})
+      for (int i = 0; i < 9; ++i) arr[i].resize(nf);
     for (int i = 0; i < 3; ++i) n[i].resize(nf), g[i].resize(nf), corner[i].resize(nf);
     for (auto& a : M) a.resize(nf);
     two_area.resize(nf), floor1.resize(nf), floor2.resize(nf);
@@ -148,9 +149,12 @@ inline void face_terms_long_double(const GreenCage& cage, long f, const double* 
     const R rho2 = d[k] * d[k] + h * h;
     const R floor1 = R(1e-200) * L[k], floor2 = floor1 * L[k];
     R num, den;
-    if (sa[k] >= 0) num = r[b] + sb[k], den = r[a] + sa[k];
-    else if (sb[k] <= 0) num = r[a] - sa[k], den = r[b] - sb[k];
-    else num = (r[b] + sb[k]) * (r[a] - sa[k]), den = rho2;
+    if (sa[k] >= 0)
+      num = r[b] + sb[k], den = r[a] + sa[k];
+    else if (sb[k] <= 0)
+      num = r[a] - sa[k], den = r[b] - sb[k];
+    else
+      num = (r[b] + sb[k]) * (r[a] - sa[k]), den = rho2;
     const bool mixed = sa[k] < 0 && sb[k] > 0;
     I[k] = std::log(std::max(num, mixed ? floor2 : floor1) / std::max(den, mixed ? floor2 : floor1));
   }
@@ -182,9 +186,11 @@ inline void face_terms_long_double(const GreenCage& cage, long f, const double* 
 /// Raw pointers to a GreenCage's per-face arrays, for the kernels' inner loops.
 struct FaceArrays {
   const double *p[9], *n[3], *t[9], *m[9], *g[3], *M[6], *two_area, *floor1, *floor2, *H[3], *tau[3];
-  explicit FaceArrays(const GreenCage& c) : two_area(c.two_area.data()), floor1(c.floor1.data()), floor2(c.floor2.data()) {
+  explicit FaceArrays(const GreenCage& c)
+      : two_area(c.two_area.data()), floor1(c.floor1.data()), floor2(c.floor2.data()) {
     for (int i = 0; i < 9; ++i) p[i] = c.p[i].data(), t[i] = c.t[i].data(), m[i] = c.m[i].data();
-    for (int i = 0; i < 3; ++i) n[i] = c.n[i].data(), g[i] = c.g[i].data(), H[i] = c.H[i].data(), tau[i] = c.tau[i].data();
+    for (int i = 0; i < 3; ++i)
+      n[i] = c.n[i].data(), g[i] = c.g[i].data(), H[i] = c.H[i].data(), tau[i] = c.tau[i].data();
     for (int i = 0; i < 6; ++i) M[i] = c.M[i].data();
   }
   Eigen::Vector3d corner(int k, long f) const { return {p[3 * k][f], p[3 * k + 1][f], p[3 * k + 2][f]}; }
@@ -213,18 +219,25 @@ __attribute__((always_inline)) inline void face_terms(const FaceArrays& A, long 
   const double rc = std::sqrt(cx * cx + cy * cy + cz * cz);
   // Heights and in-plane offsets from the nearest corner: equal in exact arithmetic, but only the
   // nearest keeps its relative accuracy when the point is close to a corner or an edge.
-  const double ha = A.n[0][f] * ax + A.n[1][f] * ay + A.n[2][f] * az, hb = A.n[0][f] * bx + A.n[1][f] * by + A.n[2][f] * bz;
+  const double ha = A.n[0][f] * ax + A.n[1][f] * ay + A.n[2][f] * az,
+               hb = A.n[0][f] * bx + A.n[1][f] * by + A.n[2][f] * bz;
   const double hc = A.n[0][f] * cx + A.n[1][f] * cy + A.n[2][f] * cz;
   const double h = ((ra <= rb) & (ra <= rc)) ? ha : (rb <= rc ? hb : hc);  // > 0 below (inside of) the face
   const double h2 = h * h;
   // Edge 1: corner 2 → corner 3; edge 2: 3 → 1; edge 3: 1 → 2.
-  const double d1b = A.m[0][f] * bx + A.m[1][f] * by + A.m[2][f] * bz, d1c = A.m[0][f] * cx + A.m[1][f] * cy + A.m[2][f] * cz;
-  const double d2c = A.m[3][f] * cx + A.m[4][f] * cy + A.m[5][f] * cz, d2a = A.m[3][f] * ax + A.m[4][f] * ay + A.m[5][f] * az;
-  const double d3a = A.m[6][f] * ax + A.m[7][f] * ay + A.m[8][f] * az, d3b = A.m[6][f] * bx + A.m[7][f] * by + A.m[8][f] * bz;
+  const double d1b = A.m[0][f] * bx + A.m[1][f] * by + A.m[2][f] * bz,
+               d1c = A.m[0][f] * cx + A.m[1][f] * cy + A.m[2][f] * cz;
+  const double d2c = A.m[3][f] * cx + A.m[4][f] * cy + A.m[5][f] * cz,
+               d2a = A.m[3][f] * ax + A.m[4][f] * ay + A.m[5][f] * az;
+  const double d3a = A.m[6][f] * ax + A.m[7][f] * ay + A.m[8][f] * az,
+               d3b = A.m[6][f] * bx + A.m[7][f] * by + A.m[8][f] * bz;
   const double d1 = rb <= rc ? d1b : d1c, d2 = rc <= ra ? d2c : d2a, d3 = ra <= rb ? d3a : d3b;
-  const double s1a = A.t[0][f] * bx + A.t[1][f] * by + A.t[2][f] * bz, s1b = A.t[0][f] * cx + A.t[1][f] * cy + A.t[2][f] * cz;
-  const double s2a = A.t[3][f] * cx + A.t[4][f] * cy + A.t[5][f] * cz, s2b = A.t[3][f] * ax + A.t[4][f] * ay + A.t[5][f] * az;
-  const double s3a = A.t[6][f] * ax + A.t[7][f] * ay + A.t[8][f] * az, s3b = A.t[6][f] * bx + A.t[7][f] * by + A.t[8][f] * bz;
+  const double s1a = A.t[0][f] * bx + A.t[1][f] * by + A.t[2][f] * bz,
+               s1b = A.t[0][f] * cx + A.t[1][f] * cy + A.t[2][f] * cz;
+  const double s2a = A.t[3][f] * cx + A.t[4][f] * cy + A.t[5][f] * cz,
+               s2b = A.t[3][f] * ax + A.t[4][f] * ay + A.t[5][f] * az;
+  const double s3a = A.t[6][f] * ax + A.t[7][f] * ay + A.t[8][f] * az,
+               s3b = A.t[6][f] * bx + A.t[7][f] * by + A.t[8][f] * bz;
   // I = log((r_b + s_b) / (r_a + s_a)), with whichever of the equal forms has no cancellation.
   const double fl1 = A.floor1[f], fl2 = A.floor2[f];
   const double n1 = s1a >= 0 ? rc + s1b : (s1b <= 0 ? rb - s1a : (rc + s1b) * (rb - s1a));
@@ -329,7 +342,8 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
       for (int k = 0; k < 3; ++k) {
         const double* qa = q[(k + 1) % 3];
         const double* qb = q[(k + 2) % 3];
-        const double cr[3] = {qa[1] * qb[2] - qa[2] * qb[1], qa[2] * qb[0] - qa[0] * qb[2], qa[0] * qb[1] - qa[1] * qb[0]};
+        const double cr[3] = {qa[1] * qb[2] - qa[2] * qb[1], qa[2] * qb[0] - qa[0] * qb[2],
+                              qa[0] * qb[1] - qa[1] * qb[0]};
         double e2 = 0;
         for (int c = 0; c < 3; ++c) e2 += (qb[c] - qa[c]) * (qb[c] - qa[c]);
         const double rho2 = (cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]) / e2;
@@ -387,7 +401,9 @@ inline GreenPointKind green_point(const GreenCage& cage, const double* x, double
 }
 
 /// Doubles of scratch space green_points needs for a cage of `nc` vertices and `nf` faces.
-inline long green_points_scratch_size(long nc, long nf) { return (kPointLanes + 1) * (nc + nf) + green_scratch_size(nf); }
+inline long green_points_scratch_size(long nc, long nf) {
+  return (kPointLanes + 1) * (nc + nf) + green_scratch_size(nf);
+}
 
 /// Green coordinates of m ≤ kPointLanes points at once, point i at (px[i], py[i], pz[i]): writes φ_j of
 /// point i to phi[j·ld + i] and ψ_f to psi[f·ld + i] (rows [0, m) of column-major matrices with leading
@@ -396,13 +412,13 @@ inline long green_points_scratch_size(long nc, long nf) { return (kPointLanes + 
 /// written together. Points near an edge's line, on the cage or outside it are redone by green_point;
 /// `outside` and `boundary` count those it classified so. `scratch` holds
 /// green_points_scratch_size(#C, #CF) doubles.
-inline void green_points(const GreenCage& cage, const double* px, const double* py, const double* pz, long m, double* phi,
-                         double* psi, long ld, double* scratch, long& outside, long& boundary) {
+inline void green_points(const GreenCage& cage, const double* px, const double* py, const double* pz, long m,
+                         double* phi, double* psi, long ld, double* scratch, long& outside, long& boundary) {
   constexpr int L = kPointLanes;
   const long nf = cage.nf, nc = cage.nc;
   const PointLanes pts(px, py, pz, m);
   const double *xs = pts.x, *ys = pts.y, *zs = pts.z;
-  double* __restrict acc = scratch;  // acc[L·j + l]: φ of cage vertex j for point l
+  double* __restrict acc = scratch;          // acc[L·j + l]: φ of cage vertex j for point l
   double* __restrict ps = scratch + L * nc;  // ps[L·f + l]: ψ of face f for point l
   std::fill(acc, acc + L * nc, 0.0);
   alignas(64) double omega_sum[L] = {}, near_edge[L] = {};
@@ -445,7 +461,8 @@ inline Eigen::MatrixXd green_face_terms(const Eigen::MatrixXd& C_rest, const Eig
     const double rest_area = 0.5 * u.cross(v).norm();
     const Eigen::Vector3d Np = up.cross(vp);
     const double np = Np.norm();
-    const double num = up.squaredNorm() * v.squaredNorm() - 2.0 * up.dot(vp) * u.dot(v) + vp.squaredNorm() * u.squaredNorm();
+    const double num =
+        up.squaredNorm() * v.squaredNorm() - 2.0 * up.dot(vp) * u.dot(v) + vp.squaredNorm() * u.squaredNorm();
     const double s = rest_area > 0 ? std::sqrt(std::max(0.0, num)) / (std::sqrt(8.0) * rest_area) : 0.0;
     S.row(f) = np > 0 ? Eigen::RowVector3d((s / np) * Np.transpose()) : Eigen::RowVector3d::Zero();
   }
@@ -478,7 +495,8 @@ inline Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd&
   Psi.swap(psi_out);
   Status s = Status::success();
   if (outside > 0)
-    s.warnings.push_back(outside_warning(outside, nv, "Green coordinates use the exterior extension through the nearest face"));
+    s.warnings.push_back(
+        outside_warning(outside, nv, "Green coordinates use the exterior extension through the nearest face"));
   return s;
 }
 

@@ -29,14 +29,18 @@ bool for_green_like_points(const Eigen::MatrixXd& V, int threads, const Progress
   std::vector<std::vector<double>> scratch(static_cast<size_t>(nthreads));
   std::atomic<long> out_total{0};
   const double* X = V.data();
-  const bool done = parallel_blocks(nv, 32, nthreads, progress, [&](long b, long e, int t) {
-    auto& buf = scratch[static_cast<size_t>(t)];
-    buf.resize(static_cast<size_t>(scratch_size));
-    long out_here = 0, bnd_here = 0;
-    for (long v = b; v < e; v += kPointLanes)
-      points(X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v), v, buf.data(), out_here, bnd_here);
-    out_total += out_here;
-  }, kBlocksPerClaim);
+  const bool done = parallel_blocks(
+      nv, 32, nthreads, progress,
+      [&](long b, long e, int t) {
+        auto& buf = scratch[static_cast<size_t>(t)];
+        buf.resize(static_cast<size_t>(scratch_size));
+        long out_here = 0, bnd_here = 0;
+        for (long v = b; v < e; v += kPointLanes)
+          points(X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v), v, buf.data(), out_here,
+                 bnd_here);
+        out_total += out_here;
+      },
+      kBlocksPerClaim);
   outside = out_total.load();
   return done;
 }

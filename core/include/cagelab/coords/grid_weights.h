@@ -33,7 +33,9 @@ using Fields = std::vector<Block<K>>;  ///< one #unknowns × K block per K handl
 
 inline long handle_blocks(long nC) { return (nC + K - 1) / K; }
 
-inline Fields zero_fields(long nU, long nC) { return Fields(static_cast<size_t>(handle_blocks(nC)), Block<K>::Zero(nU, K)); }
+inline Fields zero_fields(long nU, long nC) {
+  return Fields(static_cast<size_t>(handle_blocks(nC)), Block<K>::Zero(nU, K));
+}
 
 /// Runs fn(blk, worker) for every handle block on `threads` threads.
 template <class Fn>
@@ -66,8 +68,8 @@ inline Status grid_start(const Mesh& cage, int grid, HarmonicSystem& sys, SpMatR
   A = sys.A;
   X = zero_fields(sys.unknowns(), sys.nC);
   return solve_handles(
-      sys, result, progress, threads, [&](long blk, long, long, const Block<K>& Xb) { X[static_cast<size_t>(blk)] = Xb; },
-      what, 0.15, f1);
+      sys, result, progress, threads,
+      [&](long blk, long, long, const Block<K>& Xb) { X[static_cast<size_t>(blk)] = Xb; }, what, 0.15, f1);
 }
 
 /// The multigrid hierarchy of A + shift·I on the unknowns of `sys`, with `sweeps` smoothing sweeps.
@@ -78,7 +80,8 @@ inline Status shifted_multigrid(const HarmonicSystem& sys, const SpMatR& A, doub
   // The shift keeps the coarse levels well conditioned: coarsen further, so that the LDLT solve, run in
   // every V-cycle, stays cheap.
   build_multigrid(sys.g, std::vector<long>(sys.unk_node), std::move(shifted), mg, 500);
-  if (mg.coarse.info() != Eigen::Success) return Status::error(what + ": the coarse grid system could not be factorised");
+  if (mg.coarse.info() != Eigen::Success)
+    return Status::error(what + ": the coarse grid system could not be factorised");
   mg.sweeps = sweeps;
   return Status::success();
 }

@@ -141,21 +141,21 @@ struct HarmonicSystem {
   long nC = 0;
   std::vector<Vec3> C;
   Eigen::MatrixXi CF;
-  std::vector<int> unk;        ///< node → unknown number, -1 for the others
-  std::vector<long> unk_node;  ///< unknown → node
-  std::vector<int> tri;        ///< node → face of its closest cage point when within reach, else -1
-  std::vector<long> dir_node;  ///< Dirichlet node (not an unknown, 26-adjacent to one) → node
-  std::vector<int> dir_tri;    ///< Dirichlet node → face of its closest cage point
-  Eigen::MatrixXd dir_bary;    ///< #Dirichlet×3: that point's barycentric coordinates in the face
-  SpMatR A;                    ///< the 7-point Laplacian of the unknowns
+  std::vector<int> unk;           ///< node → unknown number, -1 for the others
+  std::vector<long> unk_node;     ///< unknown → node
+  std::vector<int> tri;           ///< node → face of its closest cage point when within reach, else -1
+  std::vector<long> dir_node;     ///< Dirichlet node (not an unknown, 26-adjacent to one) → node
+  std::vector<int> dir_tri;       ///< Dirichlet node → face of its closest cage point
+  Eigen::MatrixXd dir_bary;       ///< #Dirichlet×3: that point's barycentric coordinates in the face
+  SpMatR A;                       ///< the 7-point Laplacian of the unknowns
   Eigen::SparseMatrix<double> R;  ///< nU × nC, column j: handle j's right-hand side
   long unknowns() const { return long(unk_node.size()); }
 };
 
 /// Builds the grid of `grid` cells on the cage's longest side, classifies its nodes and sets up the
 /// system; progress in [0, 0.15]. Warnings (an open cage) go to `result`.
-inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, Status& result,
-                              const Progress& progress, int threads, const std::string& what = kHarmonicName) {
+inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, Status& result, const Progress& progress,
+                              int threads, const std::string& what = kHarmonicName) {
   const long nC = cage.V.rows();
   const Eigen::RowVector3d lo = cage.V.colwise().minCoeff(), hi = cage.V.colwise().maxCoeff();
   const double longest = (hi - lo).maxCoeff();
@@ -194,25 +194,23 @@ inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, S
       i1 = std::min(g.n[d] - 1, int(std::floor((b + reach - g.origin[d]) / g.h)));
     };
     // One z-slab per task: no two threads write the same node.
-    if (!run_tasks(
-            g.n[2], threads, progress, 0.0, 0.04,
-            [&](long k, int, const std::atomic<bool>&) {
-              const double z = g.origin[2] + k * g.h;
-              double b3[3];
-              for (long f = 0; f < nF; ++f) {
-                if (z < tmin[f][2] - reach || z > tmax[f][2] + reach) continue;
-                int i0, i1, j0, j1;
-                node_range(tmin[f][0], tmax[f][0], 0, i0, i1);
-                node_range(tmin[f][1], tmax[f][1], 1, j0, j1);
-                for (int j = j0; j <= j1; ++j)
-                  for (int i = i0; i <= i1; ++i) {
-                    const long id = g.index(i, j, int(k));
-                    const double d2 =
-                        closest_point_on_triangle(g.position(i, j, int(k)), C[CF(f, 0)], C[CF(f, 1)], C[CF(f, 2)], b3);
-                    if (d2 < dist2[id] && d2 <= reach * reach) dist2[id] = d2, tri[id] = int(f);
-                  }
+    if (!run_tasks(g.n[2], threads, progress, 0.0, 0.04, [&](long k, int, const std::atomic<bool>&) {
+          const double z = g.origin[2] + k * g.h;
+          double b3[3];
+          for (long f = 0; f < nF; ++f) {
+            if (z < tmin[f][2] - reach || z > tmax[f][2] + reach) continue;
+            int i0, i1, j0, j1;
+            node_range(tmin[f][0], tmax[f][0], 0, i0, i1);
+            node_range(tmin[f][1], tmax[f][1], 1, j0, j1);
+            for (int j = j0; j <= j1; ++j)
+              for (int i = i0; i <= i1; ++i) {
+                const long id = g.index(i, j, int(k));
+                const double d2 =
+                    closest_point_on_triangle(g.position(i, j, int(k)), C[CF(f, 0)], C[CF(f, 1)], C[CF(f, 2)], b3);
+                if (d2 < dist2[id] && d2 <= reach * reach) dist2[id] = d2, tri[id] = int(f);
               }
-            }))
+          }
+        }))
       return Status::error("cancelled");
 
     // ---- inside / outside by the generalized winding number ----
@@ -220,9 +218,9 @@ inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, S
     const CageReport topology = check_cage(cage);
     const bool closed = topology.closed && topology.consistently_oriented;
     if (!closed)
-      result.warnings.push_back(
-          what + ": the cage is not a closed, consistently oriented surface; inside/outside "
-          "follows its generalized winding number");
+      result.warnings.push_back(what +
+                                ": the cage is not a closed, consistently oriented surface; inside/outside "
+                                "follows its generalized winding number");
     // Nodes to evaluate: all of them for an open cage; for a closed one, the nodes near the surface and
     // one node per connected region of the others (the winding number is constant on each region,
     // since two neighbouring far nodes are joined by a segment that cannot cross the surface).
@@ -266,15 +264,15 @@ inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, S
     std::vector<char> eval_inside(eval.size(), 0);
     constexpr long chunk = 256;
     if (!run_tasks((long(eval.size()) + chunk - 1) / chunk, threads, progress, 0.04, 0.12,
-                      [&](long c, int, const std::atomic<bool>&) {
-                        const long e1 = std::min<long>(long(eval.size()), (c + 1) * chunk);
-                        for (long e = c * chunk; e < e1; ++e) {
-                          int i, j, k;
-                          g.coords(eval[e], i, j, k);
-                          // |w|: an inward-oriented cage has winding number -1 inside.
-                          eval_inside[e] = std::abs(winding_number(cage.V, CF, g.position(i, j, k).transpose())) > 0.5;
-                        }
-                      }))
+                   [&](long c, int, const std::atomic<bool>&) {
+                     const long e1 = std::min<long>(long(eval.size()), (c + 1) * chunk);
+                     for (long e = c * chunk; e < e1; ++e) {
+                       int i, j, k;
+                       g.coords(eval[e], i, j, k);
+                       // |w|: an inward-oriented cage has winding number -1 inside.
+                       eval_inside[e] = std::abs(winding_number(cage.V, CF, g.position(i, j, k).transpose())) > 0.5;
+                     }
+                   }))
       return Status::error("cancelled");
     std::vector<char> seed_inside(region_seed.size(), 0);
     for (size_t e = 0; e < eval.size(); ++e) {
@@ -326,11 +324,11 @@ inline Status harmonic_system(const Mesh& cage, int grid, HarmonicSystem& sys, S
     const long nD = long(dir_node.size());
     Eigen::MatrixXd dir_bary(nD, 3);
     std::vector<int> dir_tri(static_cast<size_t>(nD));
-    if (!run_tasks((nD + chunk - 1) / chunk, threads, progress, 0.12, 0.15,
-                      [&](long c, int, const std::atomic<bool>&) {
-                        const long e1 = std::min<long>(nD, (c + 1) * chunk);
-                        for (long e = c * chunk; e < e1; ++e) dir_tri[e] = closest_node_point(g, C, CF, tri, dir_node[e], &dir_bary(e, 0), nD);
-                      }))
+    if (!run_tasks((nD + chunk - 1) / chunk, threads, progress, 0.12, 0.15, [&](long c, int, const std::atomic<bool>&) {
+          const long e1 = std::min<long>(nD, (c + 1) * chunk);
+          for (long e = c * chunk; e < e1; ++e)
+            dir_tri[e] = closest_node_point(g, C, CF, tri, dir_node[e], &dir_bary(e, 0), nD);
+        }))
       return Status::error("cancelled");
 
     // ---- operator, right-hand sides ----
@@ -445,8 +443,9 @@ inline void normalise_rows(Eigen::MatrixXd& Wn) {
 
 /// The warning of a cage with no grid node inside (thinner than a cell everywhere).
 inline std::string no_unknowns_warning(const std::string& what = kHarmonicName) {
-  return what + ": no grid node lies inside the cage: it is thinner than a grid cell everywhere (raise the grid); "
-                "the weights are those of the closest cage point";
+  return what +
+         ": no grid node lies inside the cage: it is thinner than a grid cell everywhere (raise the grid); "
+         "the weights are those of the closest cage point";
 }
 
 /// Solves every handle's field (multigrid-preconditioned CG, kHandleBlock handles per solve) and hands
@@ -522,9 +521,8 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
     sys.tri.clear(), sys.tri.shrink_to_fit();
     sys.unk.clear(), sys.unk.shrink_to_fit();
     if (!report(progress, 0.17)) return Status::error("cancelled");
-    s = solve_handles(sys, result, progress, threads, [&](long, long j0, long cols, const Block<kHandleBlock>& X) {
-      add_handles(rows, X, j0, cols);
-    });
+    s = solve_handles(sys, result, progress, threads,
+                      [&](long, long j0, long cols, const Block<kHandleBlock>& X) { add_handles(rows, X, j0, cols); });
     if (!s) return s;
     normalise_rows(rows.Wn);
     W.swap(rows.Wn);

@@ -103,8 +103,8 @@ inline LbcDomain lbc_domain(const HarmonicSystem& sys) {
 /// The 26-neighbourhood of the domain nodes as a graph (compressed rows: neighbour and edge length),
 /// built once for all the shortest-path searches.
 struct DomainGraph {
-  std::vector<int> start;  ///< node d's edges are start[d] … start[d + 1] − 1
-  std::vector<uint32_t> edge;  ///< neighbour << 2 | squared length in cells (1, 2 or 3): 4 bytes an edge
+  std::vector<int> start;          ///< node d's edges are start[d] … start[d + 1] − 1
+  std::vector<uint32_t> edge;      ///< neighbour << 2 | squared length in cells (1, 2 or 3): 4 bytes an edge
   float length[4] = {0, 0, 0, 0};  ///< by squared length in cells
 };
 
@@ -305,9 +305,8 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
   for (auto& d : D1)
     for (auto& c : d) c = FloatBlock::Zero(nDom, K);
   Fields D2 = zero_fields(nU, nC), RHS = zero_fields(nU, nC), AS = zero_fields(nU, nC);  // AS = (A + I) S
-  for_handle_blocks(nC, threads, [&](long blk, int) {
-    AS[static_cast<size_t>(blk)].noalias() = Af * S[static_cast<size_t>(blk)];
-  });
+  for_handle_blocks(nC, threads,
+                    [&](long blk, int) { AS[static_cast<size_t>(blk)].noalias() = Af * S[static_cast<size_t>(blk)]; });
   std::vector<Block<K>> values(static_cast<size_t>(threads));  // w at the unknowns, per thread
   std::vector<double> primal_part(static_cast<size_t>(nblk)), dual_part(static_cast<size_t>(nblk));
   const auto iterate = [&] {

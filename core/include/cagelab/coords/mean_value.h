@@ -10,9 +10,9 @@
 /// to rounding at every angle and θ_i/2 = atan2 of the two (9 sqrt and 3 inlined atan2 per point and
 /// face). The binding evaluates eight points at once, one per vector lane, face after face, adding each
 /// face's weights straight into the cage vertices' columns (mean_value_points); mean_value_point is the
-/// same formula for one point, vectorised over the faces, for the points that need a special case. The spherical half-angle sums sin(s), sin(s − θ_i) follow
-/// from products of those sines and cosines, the smallest of the four is recomputed from
-/// det[u1 u2 u3]² = 4 sin s Π sin(s − θ_i) (so faces seen almost edge-on, and points almost on a face,
+/// same formula for one point, vectorised over the faces, for the points that need a special case. The spherical
+/// half-angle sums sin(s), sin(s − θ_i) follow from products of those sines and cosines, the smallest of the four is
+/// recomputed from det[u1 u2 u3]² = 4 sin s Π sin(s − θ_i) (so faces seen almost edge-on, and points almost on a face,
 /// keep full relative accuracy), and the numerators θ_i − c_{i+1}θ_{i−1} − c_{i−1}θ_{i+1} are assembled
 /// from 1 ∓ c terms that never cancel. The rare faces whose edge line passes within 1e-4 (relative) of
 /// the point are redone in long double. A point on a cage vertex gets that vertex's weight 1, a point
@@ -41,15 +41,15 @@ namespace cagelab {
 
 /// Cage data laid out for the mean value kernel: one array per corner coordinate, indexed by face.
 struct MeanValueCage {
-  long nc = 0;  ///< #C
-  long nf = 0;  ///< #CF
-  double scale = 0;  ///< bounding-box diagonal of the cage
-  std::vector<double> p[9];     ///< p[3k+d][f]: coordinate d of corner k of face f
-  std::vector<double> n[3];     ///< (p2 − p1) × (p3 − p1), not normalised
-  std::vector<int> corner[3];   ///< cage vertex of corner k of face f
-  CornerGather corners;          ///< sums the per-corner weights into the cage vertices
-  Eigen::MatrixXd C;            ///< #C×3
-  Eigen::MatrixXi F;            ///< #CF×3
+  long nc = 0;                 ///< #C
+  long nf = 0;                 ///< #CF
+  double scale = 0;            ///< bounding-box diagonal of the cage
+  std::vector<double> p[9];    ///< p[3k+d][f]: coordinate d of corner k of face f
+  std::vector<double> n[3];    ///< (p2 − p1) × (p3 − p1), not normalised
+  std::vector<int> corner[3];  ///< cage vertex of corner k of face f
+  CornerGather corners;        ///< sums the per-corner weights into the cage vertices
+  Eigen::MatrixXd C;           ///< #C×3
+  Eigen::MatrixXi F;           ///< #CF×3
 
   MeanValueCage() = default;
   MeanValueCage(const Eigen::MatrixXd& C_, const Eigen::MatrixXi& F_) : nc(C_.rows()), nf(F_.rows()), C(C_), F(F_) {
@@ -128,7 +128,8 @@ inline void face_weights_long_double(const MeanValueCage& cage, long f, const do
   for (int k = 0; k < 3; ++k) {
     const int i = (k + 1) % 3, j = (k + 2) % 3;
     R m2 = 0, p2 = 0;
-    for (int c = 0; c < 3; ++c) m2 += (u[i][c] - u[j][c]) * (u[i][c] - u[j][c]), p2 += (u[i][c] + u[j][c]) * (u[i][c] + u[j][c]);
+    for (int c = 0; c < 3; ++c)
+      m2 += (u[i][c] - u[j][c]) * (u[i][c] - u[j][c]), p2 += (u[i][c] + u[j][c]) * (u[i][c] + u[j][c]);
     sa[k] = std::sqrt(m2) / 2, ca[k] = std::sqrt(p2) / 2;
     al[k] = std::atan2(sa[k], ca[k]);
     st[k] = 2 * sa[k] * ca[k], th[k] = 2 * al[k];
@@ -139,7 +140,8 @@ inline void face_weights_long_double(const MeanValueCage& cage, long f, const do
   const int near = (d[0] <= d[1] && d[0] <= d[2]) ? 0 : (d[1] <= d[2] ? 1 : 2);
   const R detr = N[0] * a[near][0] + N[1] * a[near][1] + N[2] * a[near][2];
   const R det = detr / (d[0] * d[1] * d[2]);
-  const R q1 = sa[0] * ca[1] * ca[2], q2 = ca[0] * sa[1] * ca[2], q3 = ca[0] * ca[1] * sa[2], q0 = sa[0] * sa[1] * sa[2];
+  const R q1 = sa[0] * ca[1] * ca[2], q2 = ca[0] * sa[1] * ca[2], q3 = ca[0] * ca[1] * sa[2],
+          q0 = sa[0] * sa[1] * sa[2];
   R S[4] = {q1 + q2 + q3 - q0, -q1 + q2 + q3 + q0, q1 - q2 + q3 + q0, q1 + q2 - q3 + q0};
   int m = 0;
   for (int k = 1; k < 4; ++k)
@@ -178,10 +180,10 @@ inline void face_weights_long_double(const MeanValueCage& cage, long f, const do
 /// the special cases test: the smallest corner distance `dmin`, the smallest half-angle sine or cosine
 /// `amin`, and `splane`, the half-angle sum when the point is in the face's plane to rounding (else 0).
 /// Inlined into the vectorised loops over faces (one point) and over points (one face).
-__attribute__((always_inline)) inline void face_weights(double ax, double ay, double az, double bx, double by, double bz,
-                                                        double cx, double cy, double cz, double nx, double ny, double nz,
-                                                        double& w1, double& w2, double& w3, double& dmin, double& amin,
-                                                        double& splane) {
+__attribute__((always_inline)) inline void face_weights(double ax, double ay, double az, double bx, double by,
+                                                        double bz, double cx, double cy, double cz, double nx,
+                                                        double ny, double nz, double& w1, double& w2, double& w3,
+                                                        double& dmin, double& amin, double& splane) {
   const double d1 = std::sqrt(ax * ax + ay * ay + az * az);
   const double d2 = std::sqrt(bx * bx + by * by + bz * bz);
   const double d3 = std::sqrt(cx * cx + cy * cy + cz * cz);
@@ -226,8 +228,8 @@ __attribute__((always_inline)) inline void face_weights(double ax, double ay, do
   const double st123 = st1 * st2 * st3;
   const double r = 1.0 / (others * st123 * detr);
   const double fixed = hdet * hdet * (st123 * detr) * r;  // det² / (4 others)
-  const double T = 0.5 * others * detr * r;    // 4 / (sin θ1 sin θ2 sin θ3)
-  const double id = others * st123 * r;        // 1 / detr
+  const double T = 0.5 * others * detr * r;               // 4 / (sin θ1 sin θ2 sin θ3)
+  const double id = others * st123 * r;                   // 1 / detr
   const bool f0 = mA & m01, f1 = mA & !m01, f2 = (!mA) & m23, f3 = (!mA) & (!m23);
   S0 = f0 ? fixed : S0;
   S1 = f1 ? fixed : S1;
@@ -420,8 +422,8 @@ inline void lane_face_weights(const MeanValueCage& cage, const double* xs, const
 #pragma omp simd
     for (int l = 0; l < L; ++l) {
       double w1, w2, w3, dm, am, sp;
-      mvc_detail::face_weights(p1x - xs[l], p1y - ys[l], p1z - zs[l], p2x - xs[l], p2y - ys[l], p2z - zs[l], p3x - xs[l],
-                               p3y - ys[l], p3z - zs[l], nx, ny, nz, w1, w2, w3, dm, am, sp);
+      mvc_detail::face_weights(p1x - xs[l], p1y - ys[l], p1z - zs[l], p2x - xs[l], p2y - ys[l], p2z - zs[l],
+                               p3x - xs[l], p3y - ys[l], p3z - zs[l], nx, ny, nz, w1, w2, w3, dm, am, sp);
       a1[l] += w1;
       a2[l] += w2;
       a3[l] += w3;
@@ -482,13 +484,16 @@ inline Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::Matr
   const int nthreads = resolve_thread_count(threads);
   std::vector<std::vector<double>> scratch(static_cast<size_t>(nthreads));
   const double* X = V.data();  // column-major: x, y and z of consecutive points are consecutive
-  const bool done = parallel_blocks(nv, block, nthreads, progress, [&](long b, long e, int t) {
-    auto& buf = scratch[static_cast<size_t>(t)];
-    buf.resize(static_cast<size_t>(mean_value_points_scratch_size(nc, cage.nf)));
-    for (long v = b; v < e; v += kPointLanes)
-      mean_value_points(cage, X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v), out.data() + v, nv,
-                        buf.data());
-  }, kBlocksPerClaim);
+  const bool done = parallel_blocks(
+      nv, block, nthreads, progress,
+      [&](long b, long e, int t) {
+        auto& buf = scratch[static_cast<size_t>(t)];
+        buf.resize(static_cast<size_t>(mean_value_points_scratch_size(nc, cage.nf)));
+        for (long v = b; v < e; v += kPointLanes)
+          mean_value_points(cage, X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v), out.data() + v,
+                            nv, buf.data());
+      },
+      kBlocksPerClaim);
   if (!done) return Status::error("cancelled");
   W.swap(out);
   return Status::success();

@@ -204,8 +204,7 @@ inline double pcg(const Multigrid& mg, const Block<K>& B, Block<K>& X, double to
                   const std::atomic<bool>& stop) {
   const SpMatR& A = mg.levels[0].A;
   return pcg_solve<K>([&](const Block<K>& P, Block<K>& AP) { AP.noalias() = A * P; },
-                      [&](const Block<K>& R, Block<K>& Z) { vcycle<K>(mg, R, Z, w); }, B, X, true, tol, max_iter,
-                      stop);
+                      [&](const Block<K>& R, Block<K>& Z) { vcycle<K>(mg, R, Z, w); }, B, X, true, tol, max_iter, stop);
 }
 
 /// Builds the hierarchy on top of the fine operator A0 whose unknowns are the grid nodes `node`, coarsening
@@ -267,6 +266,5 @@ inline void build_multigrid(const Grid& g, std::vector<long> node, SpMatR A0, Mu
   for (Eigen::Index i = 0; i < Ac.rows(); ++i) Ac.coeffRef(i, i) += shift;
   mg.coarse.compute(Ac);
 }
-
 
 }  // namespace cagelab::multigrid

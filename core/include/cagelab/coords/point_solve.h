@@ -231,8 +231,8 @@ void newton_lanes(Eval&& eval, const Limits& limits, const bool* skip, double (*
       any = any || active[l];
     }
     if (!any) return;
-    // The Newton direction of every fresh lane (a Cholesky factorisation of the 3×3 Hessian, branch
-    // free); the gradient direction where the Hessian is not positive definite.
+      // The Newton direction of every fresh lane (a Cholesky factorisation of the 3×3 Hessian, branch
+      // free); the gradient direction where the Hessian is not positive definite.
 #pragma omp simd
     for (int l = 0; l < L; ++l) {
       const double a = H[0][l], b = H[1][l], c = H[2][l], e = H[3][l], f = H[4][l], h = H[5][l];

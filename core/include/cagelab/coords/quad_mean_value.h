@@ -110,10 +110,10 @@ inline constexpr int kRowSize = 12;
 
 /// A cage of triangles and quads laid out for the quad mean value kernel.
 struct QuadMeanValueCage {
-  long nc = 0;       ///< #C
-  long nq = 0;       ///< #Q
-  double scale = 0;  ///< bounding-box diagonal of the cage
-  MeanValueCage tris;    ///< the cage's triangles that are not halves of quads
+  long nc = 0;         ///< #C
+  long nq = 0;         ///< #Q
+  double scale = 0;    ///< bounding-box diagonal of the cage
+  MeanValueCage tris;  ///< the cage's triangles that are not halves of quads
   /// Four triangles per quad q = (a, b, c, d): rows 4q, 4q + 1 are F's split (a, b, c), (a, c, d),
   /// rows 4q + 2, 4q + 3 the other one, (a, b, d), (b, c, d).
   MeanValueCage halves;
@@ -214,12 +214,13 @@ inline void integrate_cell(const GaussRule& g, const double a[4][3], double u0, 
     const double v = v0 + h * g.x[t], c0 = g.w[t] * (1 - v), c1 = g.w[t] * v;
     double B[3], A[3], Dv[3];
     for (int d = 0; d < 3; ++d) {
-      B[d] = ba[d] + v * E[d];                   // y_u on the row
-      A[d] = a[0][d] + v * da[d] + u0 * B[d];    // y − x at u = u0
-      Dv[d] = da[d] + u0 * E[d];                 // y_v at u = u0
+      B[d] = ba[d] + v * E[d];                 // y_u on the row
+      A[d] = a[0][d] + v * da[d] + u0 * B[d];  // y − x at u = u0
+      Dv[d] = da[d] + u0 * E[d];               // y_v at u = u0
     }
     const double P[3] = {B[1] * Dv[2] - B[2] * Dv[1], B[2] * Dv[0] - B[0] * Dv[2], B[0] * Dv[1] - B[1] * Dv[0]};
-    const double Q[3] = {h * (B[1] * E[2] - B[2] * E[1]), h * (B[2] * E[0] - B[0] * E[2]), h * (B[0] * E[1] - B[1] * E[0])};
+    const double Q[3] = {h * (B[1] * E[2] - B[2] * E[1]), h * (B[2] * E[0] - B[0] * E[2]),
+                         h * (B[0] * E[1] - B[1] * E[0])};
     const double hB[3] = {h * B[0], h * B[1], h * B[2]};
 #pragma omp simd
     for (int s = 0; s < N; ++s) {
@@ -269,7 +270,8 @@ inline bool adaptive_quad_integral(const QuadMeanValueCage& cage, const double a
     double mid[3];
     for (int d = 0; d < 3; ++d) mid[d] = 0.25 * (c.e[0][d] + c.e[1][d] + c.e[2][d] + c.e[3][d]);
     double r2 = 0;
-    for (int k = 0; k < 4; ++k) r2 = std::max(r2, sq(c.e[k][0] - mid[0]) + sq(c.e[k][1] - mid[1]) + sq(c.e[k][2] - mid[2]));
+    for (int k = 0; k < 4; ++k)
+      r2 = std::max(r2, sq(c.e[k][0] - mid[0]) + sq(c.e[k][1] - mid[1]) + sq(c.e[k][2] - mid[2]));
     const double d2 = sq(mid[0]) + sq(mid[1]) + sq(mid[2]);
     int r = 0;
     while (r < kRules && d2 < sq(kRatios[r]) * r2) ++r;
@@ -285,8 +287,8 @@ inline bool adaptive_quad_integral(const QuadMeanValueCage& cage, const double a
       m23[d] = 0.5 * (c.e[2][d] + c.e[3][d]), m30[d] = 0.5 * (c.e[3][d] + c.e[0][d]);
     }
     const double h = 0.5 * c.h;
-    const double* corners[4][4] = {{c.e[0], m01, mid, m30}, {m01, c.e[1], m12, mid}, {mid, m12, c.e[2], m23},
-                                   {m30, mid, m23, c.e[3]}};
+    const double* corners[4][4] = {
+        {c.e[0], m01, mid, m30}, {m01, c.e[1], m12, mid}, {mid, m12, c.e[2], m23}, {m30, mid, m23, c.e[3]}};
     const double origin[4][2] = {{c.u0, c.v0}, {c.u0 + h, c.v0}, {c.u0 + h, c.v0 + h}, {c.u0, c.v0 + h}};
     for (int k = 0; k < 4; ++k) {
       Cell& child = stack[top++];
@@ -361,8 +363,10 @@ inline void split_weights(const QuadMeanValueCage& cage, long q, int s, const do
   double t[2][3];
   bool in[2];
   for (int h = 0; h < 2; ++h) triangle_weights(cage.halves, 4 * q + 2 * s + h, x, t[h], in[h]);
-  if (s == 0) wT[0] = t[0][0] + t[1][0], wT[1] = t[0][1], wT[2] = t[0][2] + t[1][1], wT[3] = t[1][2];
-  else wT[0] = t[0][0], wT[1] = t[0][1] + t[1][0], wT[2] = t[1][1], wT[3] = t[0][2] + t[1][2];
+  if (s == 0)
+    wT[0] = t[0][0] + t[1][0], wT[1] = t[0][1], wT[2] = t[0][2] + t[1][1], wT[3] = t[1][2];
+  else
+    wT[0] = t[0][0], wT[1] = t[0][1] + t[1][0], wT[2] = t[1][1], wT[3] = t[0][2] + t[1][2];
   inside = in[0] || in[1];
 }
 
@@ -397,8 +401,8 @@ inline double abs_sum4(const double* s) { return std::abs(s[0]) + std::abs(s[1])
 /// is near one of its triangles). Returns false, with (u, v), when x is on the patch (within 1e-12 of
 /// the cage's diagonal), where the integrals do not exist; on_patch runs only for a point within ~1e-6
 /// of the patch's size, where the quadtree goes deep.
-inline bool quad_pair_weights(const QuadMeanValueCage& cage, long q, const double* x, const double* wT_in,
-                              double w[4], double& u, double& v) {
+inline bool quad_pair_weights(const QuadMeanValueCage& cage, long q, const double* x, const double* wT_in, double w[4],
+                              double& u, double& v) {
   double a[4][3], I[4];
   quad_offsets(cage, q, x, a);
   // Only a point that close to the patch can be on it: then look for it there.
@@ -408,10 +412,13 @@ inline bool quad_pair_weights(const QuadMeanValueCage& cage, long q, const doubl
   }
   double wA[4], wB[4], nu[4];
   bool inA = false, inB = false;
-  if (wT_in) std::copy(wT_in, wT_in + 4, wA);
-  else split_weights(cage, q, 0, x, wA, inA);
+  if (wT_in)
+    std::copy(wT_in, wT_in + 4, wA);
+  else
+    split_weights(cage, q, 0, x, wA, inA);
   split_weights(cage, q, 1, x, wB, inB);
-  if (inA || inB) null_vector(cage, q, x, nu);  // x on a triangle of a split (not the patch): that split is undefined
+  if (inA || inB)
+    null_vector(cage, q, x, nu);  // x on a triangle of a split (not the patch): that split is undefined
   else
     for (int k = 0; k < 4; ++k) nu[k] = wA[k] - wB[k];
   const bool useB = inA || (!inB && abs_sum4(wB) < abs_sum4(wA));
@@ -468,7 +475,9 @@ inline void add_bilinear_basis(const QuadMeanValueCage& cage, long q, double u, 
 }  // namespace qmvc_detail
 
 /// Doubles of scratch space quad_mean_value_point needs.
-inline long quad_mean_value_scratch_size(const QuadMeanValueCage& cage) { return mean_value_scratch_size(cage.tris.nf); }
+inline long quad_mean_value_scratch_size(const QuadMeanValueCage& cage) {
+  return mean_value_scratch_size(cage.tris.nf);
+}
 
 /// Quad mean value coordinates of one point x (3 doubles): writes #C weights summing to 1 into `w`.
 /// Handles every case (on the cage, near it); `scratch` holds quad_mean_value_scratch_size(cage) doubles.
@@ -572,10 +581,10 @@ inline void quad_mean_value_points(const QuadMeanValueCage& cage, const double* 
     for (int l = 0; l < L; ++l) {
       const double x = xs[l], y = ys[l], z = zs[l];
       double t0, t1, t2, s0, s1, s2, dm0, am0, sp0, dm1, am1, sp1;
-      mvc_detail::face_weights(a0x - x, a0y - y, a0z - z, a1x - x, a1y - y, a1z - z, a2x - x, a2y - y, a2z - z, n0x, n0y,
-                               n0z, t0, t1, t2, dm0, am0, sp0);
-      mvc_detail::face_weights(a0x - x, a0y - y, a0z - z, a2x - x, a2y - y, a2z - z, a3x - x, a3y - y, a3z - z, n1x, n1y,
-                               n1z, s0, s1, s2, dm1, am1, sp1);
+      mvc_detail::face_weights(a0x - x, a0y - y, a0z - z, a1x - x, a1y - y, a1z - z, a2x - x, a2y - y, a2z - z, n0x,
+                               n0y, n0z, t0, t1, t2, dm0, am0, sp0);
+      mvc_detail::face_weights(a0x - x, a0y - y, a0z - z, a2x - x, a2y - y, a2z - z, a3x - x, a3y - y, a3z - z, n1x,
+                               n1y, n1z, s0, s1, s2, dm1, am1, sp1);
       wT[0][l] = t0 + s0;
       wT[1][l] = t1;
       wT[2][l] = t2 + s1;
@@ -712,7 +721,8 @@ inline std::string cage_error(const Mesh& cage) {
   for (Eigen::Index f = 0; f < cage.F.rows(); ++f)
     for (int k = 0; k < 3; ++k)
       if (cage.F(f, k) < 0 || cage.F(f, k) >= nc)
-        return "triangle " + std::to_string(f) + " has a vertex index out of range (" + std::to_string(nc) + " vertices)";
+        return "triangle " + std::to_string(f) + " has a vertex index out of range (" + std::to_string(nc) +
+               " vertices)";
   if (cage.Q.rows() == 0) return {};
   if (cage.Q.cols() != 4 || cage.QF.size() != cage.Q.rows()) return "the quad matrices have the wrong shape";
   for (Eigen::Index q = 0; q < cage.Q.rows(); ++q)
@@ -760,12 +770,15 @@ inline Status quad_mean_value_coordinates(const Eigen::MatrixXd& V, const Mesh& 
   const int nthreads = resolve_thread_count(threads);
   std::vector<QuadMeanValueScratch> scratch(static_cast<size_t>(nthreads), QuadMeanValueScratch(qcage));
   const double* X = V.data();
-  const bool done = parallel_blocks(nv, block, nthreads, progress, [&](long b, long e, int t) {
-    auto& buf = scratch[static_cast<size_t>(t)];
-    for (long v = b; v < e; v += kPointLanes)
-      quad_mean_value_points(qcage, X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v),
-                             out.data() + v, nv, buf);
-  }, kBlocksPerClaim);
+  const bool done = parallel_blocks(
+      nv, block, nthreads, progress,
+      [&](long b, long e, int t) {
+        auto& buf = scratch[static_cast<size_t>(t)];
+        for (long v = b; v < e; v += kPointLanes)
+          quad_mean_value_points(qcage, X + v, X + nv + v, X + 2 * nv + v, std::min<long>(kPointLanes, e - v),
+                                 out.data() + v, nv, buf);
+      },
+      kBlocksPerClaim);
   if (!done) return Status::error("cancelled");
   W.swap(out);
   return Status::success();

@@ -261,8 +261,10 @@ __attribute__((always_inline)) inline void triangle_terms(const TriangleFrame<T>
     out[2] = Rxz * v[0] + Ryz * v[1] + Rzz * v[2];
   };
   auto put = [stride](T* o, int s, T v) {
-    if constexpr (Accumulate) o[s * stride] += v;
-    else o[s * stride] = v;
+    if constexpr (Accumulate)
+      o[s * stride] += v;
+    else
+      o[s * stride] = v;
   };
   T u[3];
   apply_r(F.n, u);
@@ -375,7 +377,7 @@ inline SomiglianaPointKind somigliana_point(const SomiglianaCage& cage, const do
                                             double* scratch) {
   using namespace somigliana_detail;
   const long nf = cage.nf, nc = cage.nc;
-  double* corner = scratch;                       // 27 per face
+  double* corner = scratch;                         // 27 per face
   double* omega = scratch + 3 * kVertexSlots * nf;  // per face
   double* precise = omega + nf;                     // per face: 1 when evaluated in long double
   double* ratio = precise + nf;                     // per face: closeness of the nearest edge line
@@ -445,7 +447,7 @@ inline void somigliana_points(const SomiglianaCage& cage, const double* px, cons
   const long nf = cage.nf, nc = cage.nc;
   const PointLanes pts(px, py, pz, m);
   const double *xs = pts.x, *ys = pts.y, *zs = pts.z;
-  double* __restrict acc = scratch;           // acc[L·(VS·j + s) + l]: slot s of cage vertex j, point l
+  double* __restrict acc = scratch;               // acc[L·(VS·j + s) + l]: slot s of cage vertex j, point l
   double* __restrict fc = scratch + L * VS * nc;  // fc[L·(4·f + s) + l]: slot s of face f, point l
   std::fill(acc, acc + L * VS * nc, 0.0);
   alignas(64) double omega_sum[L] = {}, near_edge[L] = {};
@@ -509,8 +511,8 @@ inline Status somigliana_coordinates(const Eigen::MatrixXd& V, const Mesh& cage,
   Psi.swap(p_out);
   Status s = Status::success();
   if (outside > 0)
-    s.warnings.push_back(outside_warning(
-        outside, nv, "Somigliana coordinates use the continuation through the face that sees them"));
+    s.warnings.push_back(
+        outside_warning(outside, nv, "Somigliana coordinates use the continuation through the face that sees them"));
   return s;
 }
 

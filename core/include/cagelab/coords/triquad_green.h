@@ -54,7 +54,9 @@
 namespace cagelab {
 
 /// Number of face columns of `cage`'s triquad Green coordinates: 1 per triangle, 4 per quad.
-inline long triquad_green_face_columns(const Mesh& cage) { return static_cast<long>(cage.F.rows() + 2 * cage.Q.rows()); }
+inline long triquad_green_face_columns(const Mesh& cage) {
+  return static_cast<long>(cage.F.rows() + 2 * cage.Q.rows());
+}
 
 namespace triquad_detail {
 
@@ -214,8 +216,8 @@ inline void quad_terms_adaptive(const Patch& P, const Eigen::Vector3d& x, const 
     } else {
       // A cell 2^-40 of the quad is flat to rounding: its solid angle times the basis at its centre
       // (its ψ is of the order of its size and is left out).
-      const double om = (solid_angle(q[0] - x, q[1] - x, q[2] - x) + solid_angle(q[0] - x, q[2] - x, q[3] - x)) /
-                        (4.0 * M_PI);
+      const double om =
+          (solid_angle(q[0] - x, q[1] - x, q[2] - x) + solid_angle(q[0] - x, q[2] - x, q[3] - x)) / (4.0 * M_PI);
       const double u = u0 + 0.5 * h, v = v0 + 0.5 * h;
       out[0] += om * (1 - u) * (1 - v), out[1] += om * u * (1 - v), out[2] += om * u * v, out[3] += om * (1 - u) * v;
     }
@@ -270,14 +272,14 @@ inline double closest_on_patch(const Patch& P, const Eigen::Vector3d& x, double&
 /// A cage of triangles and quads laid out for the triquad Green kernel.
 struct TriquadGreenCage {
   long nc = 0, nt = 0, nq = 0, ncols = 0;
-  double scale = 0;                          ///< bounding-box diagonal of the cage
-  GreenCage tris;                            ///< the triangles, for green.h's closed form
-  std::vector<long> tri_column;              ///< face column of each triangle
-  std::vector<double> tri_c[3], tri_R;       ///< bounding sphere of each triangle
+  double scale = 0;                     ///< bounding-box diagonal of the cage
+  GreenCage tris;                       ///< the triangles, for green.h's closed form
+  std::vector<long> tri_column;         ///< face column of each triangle
+  std::vector<double> tri_c[3], tri_R;  ///< bounding sphere of each triangle
   triquad_detail::QuadPatches quads;
   std::vector<triquad_detail::TensorRule> rules;
-  Eigen::MatrixXd C;                         ///< #C×3 rest positions
-  Eigen::MatrixXd N;                         ///< ncols×3 rest face coefficients (unit normals, corner normals)
+  Eigen::MatrixXd C;  ///< #C×3 rest positions
+  Eigen::MatrixXd N;  ///< ncols×3 rest face coefficients (unit normals, corner normals)
 };
 
 namespace triquad_detail {
@@ -291,7 +293,8 @@ inline Status build_triquad_cage(const Mesh& cage, TriquadGreenCage& out) {
     bool ok = f >= 0 && f + 1 < cage.F.rows();
     for (int k = 0; k < 4; ++k) ok = ok && cage.Q(q, k) >= 0 && cage.Q(q, k) < nc;
     if (!ok)
-      return Status::error("triquad Green coordinates: quad " + std::to_string(q) + " has a corner or triangle out of range");
+      return Status::error("triquad Green coordinates: quad " + std::to_string(q) +
+                           " has a corner or triangle out of range");
   }
   for (Eigen::Index f = 0; f < cage.F.rows(); ++f)
     for (int k = 0; k < 3; ++k)
@@ -480,8 +483,10 @@ inline void triquad_points(const TriquadGreenCage& cage, const double* px, const
       const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
       ratio[l] = d / R;
       if (d - R < near_dist[l]) near_dist[l] = d - R, near_face[l] = static_cast<double>(cage.nt + q);
-      if (ratio[l] >= kRuleMinRatio[kRules - 1]) far_ratio = std::min(far_ratio, ratio[l]);
-      else any_near = true;
+      if (ratio[l] >= kRuleMinRatio[kRules - 1])
+        far_ratio = std::min(far_ratio, ratio[l]);
+      else
+        any_near = true;
     }
     alignas(64) double f0[L] = {}, f1[L] = {}, f2[L] = {}, f3[L] = {}, s0[L] = {}, s1[L] = {}, s2[L] = {}, s3[L] = {};
     const Patch P(Q, q);
@@ -591,8 +596,8 @@ inline Status triquad_green_coordinates(const Eigen::MatrixXd& V, const Mesh& ca
   Psi.swap(psi_out);
   Status s = Status::success();
   if (outside > 0)
-    s.warnings.push_back(outside_warning(
-        outside, nv, "triquad Green coordinates use the exterior extension through the nearest face"));
+    s.warnings.push_back(
+        outside_warning(outside, nv, "triquad Green coordinates use the exterior extension through the nearest face"));
   return s;
 }
 
@@ -618,11 +623,14 @@ inline Eigen::MatrixXd triquad_green_face_coefficients(const Mesh& rest_cage, co
     double num[4] = {}, den[4] = {};
     for (size_t g = 0; g < rule.u.size(); ++g) {
       const double u = rule.u[g], v = rule.v[g];
-      const Eigen::Vector3d ru = (1 - v) * (r[1] - r[0]) + v * (r[2] - r[3]), rv = (1 - u) * (r[3] - r[0]) + u * (r[2] - r[1]);
-      const Eigen::Vector3d du = (1 - v) * (d[1] - d[0]) + v * (d[2] - d[3]), dv = (1 - u) * (d[3] - d[0]) + u * (d[2] - d[1]);
+      const Eigen::Vector3d ru = (1 - v) * (r[1] - r[0]) + v * (r[2] - r[3]),
+                            rv = (1 - u) * (r[3] - r[0]) + u * (r[2] - r[1]);
+      const Eigen::Vector3d du = (1 - v) * (d[1] - d[0]) + v * (d[2] - d[3]),
+                            dv = (1 - u) * (d[3] - d[0]) + u * (d[2] - d[1]);
       // σ |N| of Lipman et al. (2008) eq. (4) with the patch's tangents as the triangle's edges.
-      const double sN = std::sqrt(std::max(
-          0.0, 0.5 * (du.squaredNorm() * rv.squaredNorm() - 2.0 * du.dot(dv) * ru.dot(rv) + dv.squaredNorm() * ru.squaredNorm())));
+      const double sN =
+          std::sqrt(std::max(0.0, 0.5 * (du.squaredNorm() * rv.squaredNorm() - 2.0 * du.dot(dv) * ru.dot(rv) +
+                                         dv.squaredNorm() * ru.squaredNorm())));
       const double dN = du.cross(dv).norm();
       for (int k = 0; k < 4; ++k) num[k] += rule.wb[k][g] * sN, den[k] += rule.wb[k][g] * dN;
     }

@@ -173,7 +173,8 @@ inline Status write_file_atomically(const std::string& path, const std::function
   const int fd_copy = fd;
   fd = -1;
   if (::close(fd_copy) != 0) return fail(std::string("close failed: ") + io_detail::errno_text(errno));
-  if (::rename(tmp.c_str(), target.c_str()) != 0) return fail(std::string("rename failed: ") + io_detail::errno_text(errno));
+  if (::rename(tmp.c_str(), target.c_str()) != 0)
+    return fail(std::string("rename failed: ") + io_detail::errno_text(errno));
   // Make the rename itself durable (best effort: some file systems do not support syncing folders).
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {

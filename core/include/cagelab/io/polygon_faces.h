@@ -62,11 +62,11 @@ inline Status finish_mesh(const std::string& name, Eigen::MatrixXd V, const Poly
   int column = 0;  // finite but too large to compute with (value_limits.h)
   const long big = first_row_beyond(V, kMaxCoordinate, &column);
   if (big >= 0)
-    return Status::error(name + ": " + too_large_text("vertex " + std::to_string(big + 1) + " coordinate",
-                                                      V(big, column), kMaxCoordinate));
+    return Status::error(
+        name + ": " +
+        too_large_text("vertex " + std::to_string(big + 1) + " coordinate", V(big, column), kMaxCoordinate));
   for (int i : faces.triangles)
-    if (i < 0 || i >= nv)
-      return Status::error(name + ": face index out of range");
+    if (i < 0 || i >= nv) return Status::error(name + ": face index out of range");
   Mesh m;
   m.V = std::move(V);
   const long nf = static_cast<long>(faces.triangles.size() / 3);

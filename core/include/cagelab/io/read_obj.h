@@ -68,8 +68,10 @@ inline void count_obj_chunk(ObjChunk& c) {
   LineCursor cur(c.text);
   std::string_view line;
   while (cur.next(line)) {
-    if (obj_key_is(line, 'v')) ++c.vertices;
-    else if (obj_key_is(line, 'f')) ++c.faces;
+    if (obj_key_is(line, 'v'))
+      ++c.vertices;
+    else if (obj_key_is(line, 'f'))
+      ++c.faces;
   }
   c.lines = cur.line();
 }
@@ -82,7 +84,7 @@ inline void parse_obj_chunk(ObjChunk& c, const std::string& name, Eigen::MatrixX
   LineCursor cur(c.text, 0, c.first_line);
   std::string_view line;
   std::vector<long long> corners;
-  long long nv = c.first_vertex;  // vertices so far in the file
+  long long nv = c.first_vertex;              // vertices so far in the file
   c.polygons.triangles.reserve(3 * c.faces);  // more only for polygons of four corners or more
   const auto fail = [&](const std::string& what) { c.status = Status::error_at(name, cur.line(), what); };
   while (cur.next(line)) {
@@ -131,10 +133,10 @@ inline void parse_obj_chunk(ObjChunk& c, const std::string& name, Eigen::MatrixX
         }
         corners.push_back(idx);
       }
-      if (corners.size() < 3)
-        return fail("face has " + std::to_string(corners.size()) + " corners, at least 3 needed");
+      if (corners.size() < 3) return fail("face has " + std::to_string(corners.size()) + " corners, at least 3 needed");
       for (long long idx : corners)
-        if (idx >= std::numeric_limits<int>::max()) return fail("face index " + std::to_string(idx + 1) + " out of range");
+        if (idx >= std::numeric_limits<int>::max())
+          return fail("face index " + std::to_string(idx + 1) + " out of range");
       c.polygons.add(corners);
     }
   }
@@ -190,12 +192,15 @@ inline Status parse_obj_text(std::string_view text, const std::string& name, Mes
 /// Reads an OBJ from a stream; `name` (usually the file name) prefixes every message.
 /// On failure `out` is left unchanged.
 inline Status read_obj(std::istream& in, const std::string& name, Mesh& out) {
-  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_obj_text(t, n, m); });
+  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) {
+    return io_detail::parse_obj_text(t, n, m);
+  });
 }
 
 /// Reads an OBJ file. On failure `out` is left unchanged and the message names the path (and line).
 inline Status read_obj(const std::string& path, Mesh& out) {
-  return io_detail::parse_file(path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_obj_text(t, n, m); });
+  return io_detail::parse_file(
+      path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_obj_text(t, n, m); });
 }
 
 }  // namespace cagelab

@@ -114,7 +114,8 @@ inline Status parse_off_text(std::string_view text, const std::string& name, Mes
     t.next(tok);
     long long n = 0;
     if (!parse_long(tok, n)) return Status::error_at(name, cur.line(), "malformed face size " + quote_token(tok));
-    if (n < 3) return Status::error_at(name, cur.line(), "face has " + std::to_string(n) + " corners, at least 3 needed");
+    if (n < 3)
+      return Status::error_at(name, cur.line(), "face has " + std::to_string(n) + " corners, at least 3 needed");
     if (static_cast<unsigned long long>(n) > line.size())
       return Status::error_at(name, cur.line(), "face declares " + std::to_string(n) + " corners but lists fewer");
     corners.clear();
@@ -125,9 +126,9 @@ inline Status parse_off_text(std::string_view text, const std::string& name, Mes
                                 "face declares " + std::to_string(n) + " corners but lists " + std::to_string(k));
       if (!parse_long(tok, idx)) return Status::error_at(name, cur.line(), "malformed face index " + quote_token(tok));
       if (idx < 0 || idx >= nv)
-        return Status::error_at(name, cur.line(),
-                                "face index " + std::to_string(idx) + " out of range (" + std::to_string(nv) +
-                                    " vertices)");
+        return Status::error_at(
+            name, cur.line(),
+            "face index " + std::to_string(idx) + " out of range (" + std::to_string(nv) + " vertices)");
       corners.push_back(static_cast<int>(idx));
     }
     faces.add(corners);
@@ -139,12 +140,15 @@ inline Status parse_off_text(std::string_view text, const std::string& name, Mes
 
 /// Reads an OFF from a stream; `name` prefixes every message. On failure `out` is left unchanged.
 inline Status read_off(std::istream& in, const std::string& name, Mesh& out) {
-  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_off_text(t, n, m); });
+  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) {
+    return io_detail::parse_off_text(t, n, m);
+  });
 }
 
 /// Reads an OFF file. On failure `out` is left unchanged and the message names the path and line.
 inline Status read_off(const std::string& path, Mesh& out) {
-  return io_detail::parse_file(path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_off_text(t, n, m); });
+  return io_detail::parse_file(
+      path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_off_text(t, n, m); });
 }
 
 }  // namespace cagelab

@@ -42,18 +42,25 @@ inline PlyType ply_type(std::string_view s) {
 inline size_t ply_size(PlyType t) {
   switch (t) {
     case PlyType::Int8:
-    case PlyType::UInt8: return 1;
+    case PlyType::UInt8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::UInt16: return 2;
+    case PlyType::UInt16:
+      return 2;
     case PlyType::Int32:
     case PlyType::UInt32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
-    default: return 0;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
-inline bool ply_is_integer(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64 && t != PlyType::Invalid; }
+inline bool ply_is_integer(PlyType t) {
+  return t != PlyType::Float32 && t != PlyType::Float64 && t != PlyType::Invalid;
+}
 
 struct PlyProperty {
   std::string name;
@@ -86,15 +93,30 @@ T ply_read_binary_as(const unsigned char* p, PlyType t, bool swap) {
     return static_cast<T>(v);
   };
   switch (t) {
-    case PlyType::Int8: return as(int8_t{});
-    case PlyType::UInt8: return as(uint8_t{});
-    case PlyType::Int16: return as(int16_t{});
-    case PlyType::UInt16: return as(uint16_t{});
-    case PlyType::Int32: return as(int32_t{});
-    case PlyType::UInt32: return as(uint32_t{});
-    case PlyType::Float32: if constexpr (std::is_floating_point_v<T>) return as(float{}); else return 0;
-    case PlyType::Float64: if constexpr (std::is_floating_point_v<T>) return as(double{}); else return 0;
-    default: return 0;
+    case PlyType::Int8:
+      return as(int8_t{});
+    case PlyType::UInt8:
+      return as(uint8_t{});
+    case PlyType::Int16:
+      return as(int16_t{});
+    case PlyType::UInt16:
+      return as(uint16_t{});
+    case PlyType::Int32:
+      return as(int32_t{});
+    case PlyType::UInt32:
+      return as(uint32_t{});
+    case PlyType::Float32:
+      if constexpr (std::is_floating_point_v<T>)
+        return as(float{});
+      else
+        return 0;
+    case PlyType::Float64:
+      if constexpr (std::is_floating_point_v<T>)
+        return as(double{});
+      else
+        return 0;
+    default:
+      return 0;
   }
 }
 
@@ -183,10 +205,14 @@ inline Status parse_ply_header(std::string_view data, const std::string& name, P
       std::string_view f, ver;
       t.next(f);
       t.next(ver);
-      if (f == "ascii") format = PlyFormat::Ascii;
-      else if (f == "binary_little_endian") format = PlyFormat::BinaryLE;
-      else if (f == "binary_big_endian") format = PlyFormat::BinaryBE;
-      else return Status::error_at(name, cur.line(), "unknown PLY format " + quote_token(f));
+      if (f == "ascii")
+        format = PlyFormat::Ascii;
+      else if (f == "binary_little_endian")
+        format = PlyFormat::BinaryLE;
+      else if (f == "binary_big_endian")
+        format = PlyFormat::BinaryBE;
+      else
+        return Status::error_at(name, cur.line(), "unknown PLY format " + quote_token(f));
       have_format = true;
     } else if (key == "element") {
       std::string_view en, cnt;
@@ -202,7 +228,8 @@ inline Status parse_ply_header(std::string_view data, const std::string& name, P
       std::string_view a, b, c, d;
       if (!t.next(a)) return Status::error_at(name, cur.line(), "malformed property line");
       if (a == "list") {
-        if (!t.next(b) || !t.next(c) || !t.next(d)) return Status::error_at(name, cur.line(), "malformed list property");
+        if (!t.next(b) || !t.next(c) || !t.next(d))
+          return Status::error_at(name, cur.line(), "malformed list property");
         p.is_list = true;
         p.count_type = ply_type(b);
         p.type = ply_type(c);
@@ -226,12 +253,11 @@ inline Status parse_ply_header(std::string_view data, const std::string& name, P
   // Items without properties take no bytes: a huge count of them would only spin the readers.
   for (const PlyElement& e : elements)
     if (e.count > 0 && e.props.empty())
-      return Status::error_at(name, e.line, "element '" + e.name + "' has " + std::to_string(e.count) +
-                                                " items but no properties");
+      return Status::error_at(name, e.line,
+                              "element '" + e.name + "' has " + std::to_string(e.count) + " items but no properties");
   h.data_start = cur.offset();
   h.data_line = cur.line() + 1;
   return Status::success();
-
 }
 
 /// Finds the vertex and face elements and their x, y, z and vertex_indices properties.
@@ -263,7 +289,6 @@ inline Status locate_ply_fields(const PlyHeader& h, const std::string& name, Ply
   }
   if (pf < 0) return Status::error(name + ": face element has no vertex_indices list");
   return Status::success();
-
 }
 
 /// Fails when the smallest data the header declares would not fit in the bytes after it (before
@@ -279,8 +304,10 @@ inline Status check_ply_counts(const PlyHeader& h, const PlyFields& f, size_t da
       const PlyProperty& p = elements[i].props[k];
       // The smallest possible item: one digit and a separator per ascii value, empty lists; a short
       // malformed face then still gets its own message.
-      if (h.format == PlyFormat::Ascii) per += 2;
-      else per += p.is_list ? ply_size(p.count_type) : ply_size(p.type);
+      if (h.format == PlyFormat::Ascii)
+        per += 2;
+      else
+        per += p.is_list ? ply_size(p.count_type) : ply_size(p.type);
     }
     need += per * static_cast<long double>(elements[i].count);
   }
@@ -288,7 +315,8 @@ inline Status check_ply_counts(const PlyHeader& h, const PlyFields& f, size_t da
   if (need > static_cast<long double>(bytes_left))
     return Status::error(name + ": header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                          " faces but only " + std::to_string(bytes_left) + " bytes of data follow");
-  if (nv > std::numeric_limits<int>::max()) return Status::error(name + ": too many vertices (" + std::to_string(nv) + ")");
+  if (nv > std::numeric_limits<int>::max())
+    return Status::error(name + ": too many vertices (" + std::to_string(nv) + ")");
   return Status::success();
 }
 
@@ -301,8 +329,7 @@ struct PlyMeshSink {
   template <class Where>
   Status add_face(Where&& where) {
     const long long nv = V.rows();
-    if (corners.size() < 3)
-      return where("face has " + std::to_string(corners.size()) + " corners, at least 3 needed");
+    if (corners.size() < 3) return where("face has " + std::to_string(corners.size()) + " corners, at least 3 needed");
     for (long long c : corners)
       if (c < 0 || c >= nv)
         return where("face index " + std::to_string(c) + " out of range (" + std::to_string(nv) + " vertices)");
@@ -323,9 +350,9 @@ inline Status read_ply_ascii(std::string_view data, const std::string& name, con
         const PlyProperty& p = e.props[k];
         auto where = [&](const std::string& what) { return Status::error_at(name, tk.line(), what); };
         if (!tk.next(tok))
-          return Status::error_at(name, tk.line(),
-                                  "file ends in element '" + e.name + "' " + std::to_string(item) + " of " +
-                                      std::to_string(e.count));
+          return Status::error_at(
+              name, tk.line(),
+              "file ends in element '" + e.name + "' " + std::to_string(item) + " of " + std::to_string(e.count));
         if (p.is_list) {
           long long n = 0;
           if (!parse_long(tok, n) || n < 0) return where("malformed list count " + quote_token(tok));
@@ -388,7 +415,8 @@ inline Status read_ply_binary(std::string_view data, const std::string& name, co
           const bool is_faces = static_cast<int>(ei) == f.face && static_cast<int>(k) == f.indices;
           if (is_faces) {
             m.corners.clear();
-            for (long long j = 0; j < n; ++j) m.corners.push_back(ply_read_binary_int(base + pos + j * es, p.type, swap));
+            for (long long j = 0; j < n; ++j)
+              m.corners.push_back(ply_read_binary_int(base + pos + j * es, p.type, swap));
             Status s = m.add_face(where);
             if (!s) return s;
           }
@@ -429,13 +457,16 @@ inline Status parse_ply_data(std::string_view data, const std::string& name, Mes
 
 /// Reads a PLY from a stream; `name` prefixes every message. On failure `out` is left unchanged.
 inline Status read_ply(std::istream& in, const std::string& name, Mesh& out) {
-  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_ply_data(t, n, m); });
+  return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) {
+    return io_detail::parse_ply_data(t, n, m);
+  });
 }
 
 /// Reads a PLY file. On failure `out` is left unchanged and the message names the path and the line
 /// (ascii) or element and byte offset (binary).
 inline Status read_ply(const std::string& path, Mesh& out) {
-  return io_detail::parse_file(path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_ply_data(t, n, m); });
+  return io_detail::parse_file(
+      path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_ply_data(t, n, m); });
 }
 
 }  // namespace cagelab

@@ -144,7 +144,9 @@ Status parse_file(const std::string& path, Out& out, Parse&& parse) {
 class LineCursor {
  public:
   explicit LineCursor(std::string_view data, size_t start = 0, long first_line = 1)
-      : data_(data), pos_(start), line_(first_line - 1),
+      : data_(data),
+        pos_(start),
+        line_(first_line - 1),
         has_cr_(start < data.size() && std::memchr(data.data() + start, '\r', data.size() - start)) {}
   bool next(std::string_view& line) {
     if (pos_ >= data_.size()) return false;
@@ -157,8 +159,10 @@ class LineCursor {
     const void* cr = has_cr_ ? std::memchr(base + pos_, '\r', end - pos_) : nullptr;
     if (cr) end = static_cast<size_t>(static_cast<const char*>(cr) - base);
     line = std::string_view(base + pos_, end - pos_);
-    if (end < n && base[end] == '\r' && end + 1 < n && base[end + 1] == '\n') end += 2;
-    else if (end < n) end += 1;
+    if (end < n && base[end] == '\r' && end + 1 < n && base[end + 1] == '\n')
+      end += 2;
+    else if (end < n)
+      end += 1;
     pos_ = end;
     ++line_;
     return true;
@@ -242,7 +246,8 @@ inline std::string quote_token(std::string_view tok) {
   const size_t max_len = 40;
   for (size_t i = 0; i < tok.size() && i < max_len; ++i) {
     const unsigned char c = static_cast<unsigned char>(tok[i]);
-    if (c >= 32 && c < 127) s += char(c);
+    if (c >= 32 && c < 127)
+      s += char(c);
     else {
       static const char* hex = "0123456789abcdef";
       s += "\\x";

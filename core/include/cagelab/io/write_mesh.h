@@ -137,10 +137,18 @@ inline Status write_mesh(std::ostream& os, const std::string& name, const Mesh& 
   if (!s) return s;
   bool ok = false;
   switch (format) {
-    case MeshFormat::Obj: ok = io_detail::write_obj_stream(os, m); break;
-    case MeshFormat::Off: ok = io_detail::write_off_stream(os, m); break;
-    case MeshFormat::PlyAscii: ok = io_detail::write_ply_stream(os, m, false); break;
-    case MeshFormat::PlyBinary: ok = io_detail::write_ply_stream(os, m, true); break;
+    case MeshFormat::Obj:
+      ok = io_detail::write_obj_stream(os, m);
+      break;
+    case MeshFormat::Off:
+      ok = io_detail::write_off_stream(os, m);
+      break;
+    case MeshFormat::PlyAscii:
+      ok = io_detail::write_ply_stream(os, m, false);
+      break;
+    case MeshFormat::PlyBinary:
+      ok = io_detail::write_ply_stream(os, m, true);
+      break;
   }
   return ok ? Status::success() : Status::error(name + ": write error");
 }
@@ -148,10 +156,14 @@ inline Status write_mesh(std::ostream& os, const std::string& name, const Mesh& 
 /// The format write_mesh picks for `path`; false for an unknown extension.
 inline bool mesh_format_for(const std::string& path, const WriteOptions& opt, MeshFormat& out) {
   const std::string ext = io_detail::lower_extension(path);
-  if (ext == ".obj") out = MeshFormat::Obj;
-  else if (ext == ".off") out = MeshFormat::Off;
-  else if (ext == ".ply") out = opt.binary_ply ? MeshFormat::PlyBinary : MeshFormat::PlyAscii;
-  else return false;
+  if (ext == ".obj")
+    out = MeshFormat::Obj;
+  else if (ext == ".off")
+    out = MeshFormat::Off;
+  else if (ext == ".ply")
+    out = opt.binary_ply ? MeshFormat::PlyBinary : MeshFormat::PlyAscii;
+  else
+    return false;
   return true;
 }
 
