@@ -350,22 +350,13 @@ class PosedCharacter {
       const long m = std::min(B, r1 - b0);
       alignas(64) double vx[B] = {}, vy[B] = {}, vz[B] = {};
       for (size_t t = 0; t < terms_.size(); ++t) {
-        double* __restrict sx = S_.data() + 3 * static_cast<long>(t) * nv_ + b0;
-        double* __restrict sy = sx + nv_;
-        double* __restrict sz = sy + nv_;
-        const long nt = static_cast<long>(cols[t].size());
-        for (long k = 0; k < nt; ++k) {
-          const float* __restrict w = cols_.data() + cols[t][static_cast<size_t>(k)] * nv_ + b0;
-          const double cx = coef[t][static_cast<size_t>(3 * k)], cy = coef[t][static_cast<size_t>(3 * k + 1)],
-                       cz = coef[t][static_cast<size_t>(3 * k + 2)];
-#pragma omp simd
-          for (long i = 0; i < m; ++i) {
-            const double v = static_cast<double>(w[i]);
-            sx[i] += v * cx;
-            sy[i] += v * cy;
-            sz[i] += v * cz;
-          }
-        }
+        double* S = S_.data() + 3 * static_cast<long>(t) * nv_;
+        if (!cols[t].empty())
+          binding_detail::accumulate_rows(cols_.data(), nv_, cols[t].data(), coef[t].data(),
+                                          static_cast<long>(cols[t].size()), S, nv_, b0, b0 + m, true);
+        const double* sx = S + b0;
+        const double* sy = sx + nv_;
+        const double* sz = sy + nv_;
         const Eigen::Matrix3d& M = terms_[t].M;
 #pragma omp simd
         for (long i = 0; i < m; ++i) {
