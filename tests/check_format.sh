@@ -5,13 +5,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v clang-format > /dev/null || { echo "check_format: clang-format is not installed" >&2; exit 1; }
 mapfile -t files < <(git ls-files '*.h' '*.cpp' '*.hpp' | grep -v '^third_party/')
-bad=()
-for f in "${files[@]}"; do
-  clang-format --dry-run --Werror "$f" > /dev/null 2>&1 || bad+=("$f")
-done
-if [ ${#bad[@]} -gt 0 ]; then
-  echo "check_format: ${#bad[@]} file(s) differ from .clang-format (run clang-format -i on them):" >&2
-  printf '  %s\n' "${bad[@]}" >&2
+# One clang-format per batch of files, on every core; it names each file that differs.
+bad="$(printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -n 32 clang-format --dry-run 2>&1 |
+  sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: \(warning\|error\): code should be clang-formatted.*/\1/p' | sort -u)"
+if [ -n "$bad" ]; then
+  echo "check_format: $(wc -l <<< "$bad") file(s) differ from .clang-format (run clang-format -i on them):" >&2
+  sed 's/^/  /' <<< "$bad" >&2
   exit 1
 fi
 echo "check_format: ${#files[@]} files formatted"
