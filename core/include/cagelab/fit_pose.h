@@ -140,9 +140,11 @@ class FitPoseSolver {
   Eigen::MatrixXd A_;        // #pins × (Kw + Kp): the pins' rows of [W Psi]
   Eigen::MatrixXd Q_;        // #C×#C prior matrix: the prior's gradient is μ (Q P − prior_rhs(P))
   double mu_ = 0;
-  double diagonal_ = 1;              // rest cage bounding-box diagonal
-  Eigen::LLT<Eigen::MatrixXd> llt_;  // linear types: (AᵀA + μQ) restricted to the free vertices
-  Eigen::MatrixXd M_fl_;             // its free × locked block
+  double diagonal_ = 1;  // rest cage bounding-box diagonal
+  // Linear types: (AᵀA + μQ) restricted to the free vertices. Computed on an empty matrix first, so that a
+  // default solver copies a defined state (Eigen leaves a default LLT's status uninitialised).
+  Eigen::LLT<Eigen::MatrixXd> llt_{Eigen::MatrixXd(0, 0)};
+  Eigen::MatrixXd M_fl_;  // its free × locked block
   mutable int last_iterations_ = 0;
 };
 
