@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole check, as CI runs it: installs what is missing, checks the formatting, builds everything
 # (Release), runs every test through ctest, runs the readers' fuzzers, then builds and runs the core
-# tests again under AddressSanitizer + UndefinedBehaviorSanitizer. Ends with the time of each stage.
+# tests again under AddressSanitizer + UndefinedBehaviorSanitizer (built while the Release tests and the
+# fuzzers run). Ends with the time of each stage.
 #
 #   ./test.sh                  # everything
 #   CAGELAB_SANITIZE_ALL=1 ./test.sh   # the sanitizers on every core test, not only the lean set
@@ -19,6 +20,7 @@ stage() {  # stage NAME COMMAND...: runs COMMAND and records how long it took
 }
 summary() {
   local rc=$?
+  if [ -n "${sanitize_pid:-}" ] && kill -0 "$sanitize_pid" 2> /dev/null; then kill -- -"$sanitize_pid" 2> /dev/null; fi
   echo >&2
   echo "Stage times (${jobs} cores):" >&2
   printf '%s\n' "${times[@]}" >&2
@@ -45,6 +47,22 @@ configure_sanitize() {
     -DCAGELAB_SANITIZE=ON -DCAGELAB_SANITIZE_ALL="${CAGELAB_SANITIZE_ALL:-OFF}" -DCAGELAB_BUILD_APP=OFF > /dev/null
 }
 build_sanitize() { cmake --build build-asan --parallel "$jobs" --target cagelab_core_tests; }
+# The sanitizer build runs beside the Release tests and the fuzzers, which leave cores idle while
+# they wait on processes and windows; its output goes to build-asan/build.log.
+start_sanitize_build() {
+  mkdir -p build-asan
+  set -m  # its own process group, so that an early exit stops the whole build
+  (configure_sanitize && build_sanitize) > build-asan/build.log 2>&1 &
+  sanitize_pid=$!
+  set +m
+}
+finish_sanitize_build() {
+  if ! wait "$sanitize_pid"; then
+    tail -n 60 build-asan/build.log >&2
+    echo "the sanitizer build failed (whole log: build-asan/build.log)" >&2
+    return 1
+  fi
+}
 run_sanitize() {
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure \
     --parallel "$jobs"
@@ -54,9 +72,9 @@ stage "install missing packages" third_party/install-deps.sh
 stage "formatting (clang-format)" tests/check_format.sh
 stage "configure" configure_release
 stage "build (Release)" build_release
-stage "ctest (Release)" run_ctest
+start_sanitize_build
+stage "ctest (Release; ASan build beside)" run_ctest
 # The readers under libFuzzer (clang), 20 s each, all at once; `tests/fuzz/run.sh 3600` for a long campaign.
-stage "fuzzers (build + 20 s)" tests/fuzz/run.sh 20
-stage "configure (sanitizers)" configure_sanitize
-stage "build (ASan + UBSan)" build_sanitize
+stage "fuzzers (build + 20 s; ASan build beside)" tests/fuzz/run.sh 20
+stage "ASan + UBSan build, rest" finish_sanitize_build
 stage "ctest (ASan + UBSan)" run_sanitize

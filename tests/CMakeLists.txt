@@ -76,13 +76,10 @@ foreach(src ${CAGELAB_CORE_TESTS})
     list(APPEND other_files ${src})
   endif()
 endforeach()
-# Under the sanitizers (-O1) one group holds every kernel: they are compiled once.
-if(CAGELAB_SANITIZE)
-  cagelab_test_executable(cagelab_core_tests core GROUP=kernels ${bind_files} ${kernel_files} GROUP=files ${other_files})
-else()
-  cagelab_test_executable(cagelab_core_tests core GROUP=bind ${bind_files} GROUP=kernels ${kernel_files}
-                          GROUP=files ${other_files})
-endif()
+# Three groups, so that the two cores share the long compilations (under the sanitizers one group of
+# every kernel took seven minutes on one core while the other had nothing left to do).
+cagelab_test_executable(cagelab_core_tests core GROUP=bind ${bind_files} GROUP=kernels ${kernel_files}
+                        GROUP=files ${other_files})
 target_link_libraries(cagelab_core_tests PRIVATE cagelab::core cagelab_catch_main)
 
 if(CAGELAB_BUILD_APP)

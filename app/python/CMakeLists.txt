@@ -18,5 +18,8 @@ target_link_libraries(cagelab_python PRIVATE cagelab_kernels)  # the kernels, co
 target_include_directories(cagelab_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set_target_properties(cagelab_python PROPERTIES OUTPUT_NAME cagelab LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_compile_definitions(cagelab_python PRIVATE CAGELAB_VERSION="${PROJECT_VERSION}")
+# pybind11 and Eigen parsed once for the module's six files.
+target_precompile_headers(cagelab_python PRIVATE <pybind11/numpy.h> <pybind11/pybind11.h> <pybind11/stl/filesystem.h>
+                          <Eigen/Dense>)
 # For the tests (tests/CMakeLists.txt).
 set(CAGELAB_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "")
