@@ -1,5 +1,6 @@
 #include "app/io/session_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -185,6 +186,29 @@ Eigen::MatrixXd pose_rows(const json& j, const std::string& where, long count) {
   return P;
 }
 
+/// Pins on the character: [{"vertex": i, "target": [x, y, z]}, ...], distinct vertices.
+std::vector<PosePin> pin_list(const json& j, const std::string& where) {
+  array_of(j, where, 0);
+  std::vector<PosePin> pins;
+  std::vector<long> seen;
+  for (size_t k = 0; k < j.size(); ++k) {
+    const std::string at = index_path(where, k);
+    PosePin p;
+    p.vertex = integer_in(member(j[k], at, "vertex"), key_path(at, "vertex"), 0, 1L << 31);
+    const std::string tw = key_path(at, "target");
+    const std::array<double, 3> t = vec<3>(member(j[k], at, "target"), tw);
+    for (size_t c = 0; c < 3; ++c)
+      if (!within_limit(t[c], kMaxCoordinate)) fail(index_path(tw, c), too_large_text("", t[c], kMaxCoordinate));
+    p.target = Eigen::RowVector3d(t[0], t[1], t[2]);
+    seen.push_back(p.vertex);
+    pins.push_back(p);
+  }
+  std::sort(seen.begin(), seen.end());
+  const auto twice = std::adjacent_find(seen.begin(), seen.end());
+  if (twice != seen.end()) fail(where, "vertex " + std::to_string(*twice) + " is pinned twice");
+  return pins;
+}
+
 /// A file reference: {"path", "absolute"} or a plain path string. The path is taken relative to the
 /// session folder first, then the absolute one; the first that exists wins.
 std::string file_path(const json& j, const std::string& where, const std::string& session_folder, bool check_files) {
@@ -298,6 +322,7 @@ SessionData read_session(const json& j, const std::string& folder, bool check_fi
 
   const long count = integer_in(member(j, "", "cage_vertex_count"), "\"cage_vertex_count\"", 4, 1L << 26);
   d.cage_pose = pose_rows(member(j, "", "pose"), "\"pose\"", count);
+  if (const json* pins = optional_member(j, "", "pins")) d.pins = pin_list(*pins, "\"pins\"");
 
   if (const json* a = optional_member(j, "", "animation")) {
     const std::string w = "\"animation\"";
@@ -378,6 +403,12 @@ std::string session_to_json(const SessionData& d, const std::string& session_fol
   j["coord_params"] = params;
   j["cage_vertex_count"] = d.cage_pose.rows();
   j["pose"] = matrix_rows(d.cage_pose);
+  if (!d.pins.empty()) {
+    json pins = json::array();
+    for (const PosePin& p : d.pins)
+      pins.push_back({{"vertex", p.vertex}, {"target", {p.target[0], p.target[1], p.target[2]}}});
+    j["pins"] = pins;
+  }
   json keys = json::array();
   for (const Keyframe& k : d.keyframes) keys.push_back({{"time", k.time}, {"pose", matrix_rows(k.pose)}});
   j["animation"] = {

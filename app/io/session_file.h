@@ -11,6 +11,7 @@
 //     "coord_params": {"grid": 64},       // the types' parameters (optional)
 //     "cage_vertex_count": 8,
 //     "pose": [[x, y, z], ...],           // #C rows, full precision
+//     "pins": [{"vertex": 12, "target": [x, y, z]}],   // pins on the character (optional)
 //     "animation": {"interpolation": "linear", "time": 0.5, "keyframes": [{"time": 0, "pose": [[...]]}]},
 //     "camera": {"target": [x, y, z], "distance": d, "rotation": [w, x, y, z], "fov_y_degrees": f},
 //     "view": {"draw_character": true, ...}
@@ -25,6 +26,7 @@
 
 #include "cagelab/coord_types.h"
 #include "cagelab/keyframe_track.h"
+#include "cagelab/pose_pin.h"
 #include "cagelab/status.h"
 #include "render/render_options.h"
 
@@ -56,6 +58,7 @@ struct SessionData {
   CoordKind coords = CoordKind::MeanValue;
   CoordParams coord_params;   ///< the parameters of the coordinate types (the harmonic grid)
   Eigen::MatrixXd cage_pose;  ///< #C×3
+  std::vector<PosePin> pins;  ///< pins on the character (distinct vertices; checked against it when applied)
   Interpolation interpolation = Interpolation::Linear;
   std::vector<Keyframe> keyframes;  ///< sorted by time, each pose #C×3
   double animation_time = 0.0;

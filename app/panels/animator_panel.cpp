@@ -298,7 +298,7 @@ void draw_animator_panel(AppState& s) {
   // Playback, recording and the Return key work whether or not the panel is open.
   step_animation_job(s);
   if (!animation_job_running(s)) {
-    if (!ImGui::GetIO().WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) toggle_playback(s);
+    if (!ImGui::GetIO().WantCaptureKeyboard && key_pressed(s.ui, GLFW_KEY_ENTER)) toggle_playback(s);
     advance_playback(s, ImGui::GetIO().DeltaTime);
   }
 

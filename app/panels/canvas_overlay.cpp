@@ -2,8 +2,42 @@
 // the weight probe's tooltip and the binding progress.
 #include "app/state/commands.h"
 #include "app/panels/panels.h"
+#include "app/viewer/picking.h"
 
 namespace cagelab::app {
+
+namespace {
+
+/// The pins on the character: a disc at each pinned vertex (the dragged one ringed), and where a
+/// target is away from its vertex (the solve cannot reach it) a line to a cross at the target.
+void draw_pins(const AppState& s, ImDrawList* dl, float to_ui) {
+  if (s.document.pins.empty() || comparing(s)) return;
+  const Eigen::MatrixXd P = pinned_vertex_positions(s);
+  const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
+  auto screen = [&](const Eigen::RowVector3d& p, bool& visible) {
+    const Eigen::Vector3d q = project_to_canvas(s, p);
+    visible = q.z() >= 0.0 && q.z() <= 1.0;
+    return ImVec2(o.x + static_cast<float>(q.x()) * to_ui, o.y + static_cast<float>(q.y()) * to_ui);
+  };
+  const float r = static_cast<float>(kPinRadiusPixels);
+  const int dragged = s.ui.drag.active && s.ui.drag.mode == Mode::Pin ? s.ui.drag.pin : -1;
+  for (long k = 0; k < P.rows(); ++k) {
+    bool seen = false, target_seen = false;
+    const ImVec2 a = screen(P.row(k), seen);
+    const ImVec2 t = screen(s.document.pins[static_cast<size_t>(k)].target, target_seen);
+    if (seen && target_seen && std::hypot(t.x - a.x, t.y - a.y) > 3.0f) {
+      dl->AddLine(a, t, IM_COL32(255, 230, 80, 200), 1.5f);
+      dl->AddLine(ImVec2(t.x - 4, t.y - 4), ImVec2(t.x + 4, t.y + 4), IM_COL32(255, 230, 80, 255), 2.0f);
+      dl->AddLine(ImVec2(t.x - 4, t.y + 4), ImVec2(t.x + 4, t.y - 4), IM_COL32(255, 230, 80, 255), 2.0f);
+    }
+    if (!seen) continue;
+    dl->AddCircleFilled(a, r, IM_COL32(255, 200, 0, 255));
+    dl->AddCircle(a, r, IM_COL32(40, 20, 0, 255), 0, 1.5f);
+    if (k == dragged) dl->AddCircle(a, r + 3.0f, IM_COL32(255, 255, 255, 255), 0, 2.0f);
+  }
+}
+
+}  // namespace
 
 void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
@@ -50,6 +84,8 @@ void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
                       IM_COL32(20, 20, 24, 170), 3.0f);
     draw_weight_legend(s, dl, p, w);
   }
+
+  draw_pins(s, dl, to_ui);
 
   // Rectangle selection in progress.
   const CanvasDrag& d = s.ui.drag;

@@ -59,6 +59,10 @@ void draw_character_panel(AppState& s) {
       ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "Bound: %s", coord_kind_label(bound_kind(s)));
     else if (s.document.coords == CoordKind::None)
       ImGui::TextDisabled("Not deformed (No coords)");
+    else if (s.ui.worker.busy() && s.scene.posed_binding)
+      ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1), "Binding %s... %.0f%% (%s shown meanwhile)",
+                         coord_kind_label(s.document.coords), 100.0 * s.ui.worker.progress(),
+                         coord_kind_label(s.scene.posed_binding->kind()));
     else if (s.ui.worker.busy())
       ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1), "Binding... %.0f%%", 100.0 * s.ui.worker.progress());
     else if (!s.has_cage())

@@ -9,6 +9,8 @@ const Shortcut* shortcuts(int* count) {
       {"S", "Select mode: click a handle or drag a rectangle"},
       {"R", "Deselect mode: click a handle or drag a rectangle"},
       {"D", "Deform mode: right drag moves, left drag rotates, wheel scales the selection"},
+      {"H", "Pin mode: click the character to pin a point, drag a pin and the cage follows"},
+      {"Right click (Pin)", "Remove the pin under the mouse"},
       {"Shift (held)", "Select from any mode; the previous mode returns on release"},
       {"Alt (held)", "Deselect from any mode"},
       {"Ctrl (held)", "Deform from any mode"},

@@ -22,6 +22,29 @@ void mode_button(AppState& s, Mode m, const char* label, const char* key, Mode e
   if (active || temporary) ImGui::PopStyleColor();
 }
 
+/// Pins on the character: their count, Clear, what holds still and how stiff the cage is.
+void draw_pin_tools(AppState& s) {
+  if (s.ui.mode != Mode::Pin && s.document.pins.empty()) return;
+  ImGui::TextDisabled("Pins: %zu", s.document.pins.size());
+  ImGui::SameLine();
+  ImGui::BeginDisabled(s.document.pins.empty());
+  if (ImGui::SmallButton("Clear##pins")) clear_pins(s);
+  ImGui::EndDisabled();
+  PinSettings& p = s.ui.pins;
+  ImGui::Checkbox("Hold selected handles", &p.hold_selection);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The selected cage vertices stay put while a pin is dragged");
+  int prior = p.arap ? 0 : 1;
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::Combo("##pin prior", &prior, "Rigid cage (ARAP)\0Smooth cage (Laplacian)\0")) p.arap = prior == 0;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("How the cage keeps its shape where no pin pulls: as rigid as it can, or smooth");
+  float stiffness = static_cast<float>(p.stiffness);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::SliderFloat("##pin stiffness", &stiffness, 1e-5f, 1e-1f, "stiffness %.0e", ImGuiSliderFlags_Logarithmic))
+    p.stiffness = static_cast<double>(stiffness);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Lower follows the pins more closely; higher keeps the cage's shape");
+}
+
 }  // namespace
 
 void draw_tools_panel(AppState& s) {
@@ -31,8 +54,12 @@ void draw_tools_panel(AppState& s) {
   mode_button(s, Mode::Select, "Select", "S", effective);
   mode_button(s, Mode::Deselect, "Deselect", "R", effective);
   mode_button(s, Mode::Deform, "Deform", "D", effective);
+  mode_button(s, Mode::Pin, "Pin", "H", effective);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Pose by the character: pin points on it and drag them; the cage follows");
   ImGui::Checkbox("Lock cage", &s.ui.cage_locked);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("While locked, nothing moves the cage");
+  draw_pin_tools(s);
 
   ImGui::Separator();
   ImGui::BeginDisabled(!can_undo(s));

@@ -26,6 +26,7 @@
 #include "cagelab/cage_check.h"
 #include "cagelab/coord_types.h"
 #include "cagelab/mesh.h"
+#include "cagelab/pose_pin.h"
 #include "render/camera.h"
 #include "render/front_face.h"
 #include "render/render_options.h"
@@ -48,6 +49,10 @@ struct Document {
   /// The animator's keyframes (never null; shared and immutable like the meshes, so edits are undone
   /// as cheaply as poses: see animation_state.h).
   std::shared_ptr<const KeyframeTrack> track = std::make_shared<const KeyframeTrack>();
+  /// Pins on the character (posing by the character, fit_pose.h): each character vertex's target. A pin
+  /// drag solves the cage pose that brings the pinned vertices to their targets; every other pose edit
+  /// moves the targets with the character.
+  std::vector<PosePin> pins;
 };
 
 /// A computed (or loaded) binding, valid for exactly this character and rest cage.
@@ -67,7 +72,10 @@ struct Scene {
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
   std::shared_ptr<const Binding> binding;  ///< for document.coords, or null (no coords / not computed)
-  std::unique_ptr<PosedCharacter> posed;   ///< follows document.cage_pose while `binding` is set
+  std::unique_ptr<PosedCharacter> posed;   ///< follows document.cage_pose while `binding` (or a stand-in) is set
+  /// The binding `posed` deforms with: `binding`, or while the document's type binds in the background,
+  /// the previous type's, so that the pose stays on screen until the new one is ready.
+  std::shared_ptr<const Binding> posed_binding;
   CageReport cage_report;
   render::FrontFace character_front = render::FrontFace::None;  ///< of document.character, for the canvases
   std::weak_ptr<const Mesh> character_front_of;                 ///< the character character_front is for
@@ -94,7 +102,7 @@ struct ViewState {
   std::optional<render::Camera> saved_camera;  ///< the Tools sidebar's one in-memory slot
 };
 
-enum class Mode { Camera, Select, Deselect, Deform };
+enum class Mode { Camera, Select, Deselect, Deform, Pin };
 const char* mode_name(Mode m);  ///< "Camera", "Select", ...
 
 enum class MessageLevel { Info, Warning, Error };
@@ -159,6 +167,29 @@ struct CanvasDrag {
   double last_x = 0, last_y = 0;
   bool moved = false;         ///< beyond the click threshold
   std::uint64_t gesture = 0;  ///< undo merge id of a deformation drag
+  int pin = -1;               ///< Pin mode: the pin being dragged (-1: none, the drag orbits)
+  bool pin_added = false;     ///< Pin mode: the press added that pin
+};
+
+struct PinSolverCache;  // character_pins.cpp: the set-up solver of the current pins, locks and binding
+
+/// The radius a pin is drawn with over the canvas (ImGui units); a click that near picks it.
+constexpr double kPinRadiusPixels = 6.0;
+
+/// How pin drags solve (posing by the character); not part of the document.
+struct PinSettings {
+  bool hold_selection = false;  ///< the selected cage vertices stay put while a pin is dragged
+  bool arap = true;             ///< as-rigid-as-possible prior (false: Laplacian)
+  double stiffness = 1e-3;      ///< FitPoseOptions::stiffness
+  std::shared_ptr<PinSolverCache> cache;
+};
+
+/// A key press from GLFW's key events: `key` a GLFW_KEY_* code, `mods` its GLFW_MOD_* bits (Shift 1,
+/// Ctrl 2, Alt 4). Shortcuts read these rather than the key state polled once a frame, which misses a
+/// key pressed and released between two frames (a quick tap on a slow frame, `xdotool key`).
+struct KeyPress {
+  int key = 0;
+  int mods = 0;
 };
 
 struct SnapshotSettings {
@@ -185,6 +216,8 @@ struct UiState {
   double pixel_scale = 1.0;  ///< framebuffer pixels per ImGui unit
   CanvasDrag drag;
   std::uint64_t next_gesture = 1;
+  PinSettings pins;
+  std::vector<KeyPress> key_presses;  ///< since the last frame, in order (the viewer's key callback)
   bool mouse_in_canvas = false;
   double mouse_x = 0, mouse_y = 0;  ///< framebuffer pixels, canvas top-left origin
   int probe_vertex = -1;            ///< character vertex under the mouse (weight probe)
@@ -218,6 +251,14 @@ struct UiState {
   float left_width = 0.0f;      ///< left column / Tools sidebar widths of the last frame (ImGui units)
   float right_width = 0.0f;
 };
+
+/// True when `key` was pressed since the last frame with exactly the modifiers `mods` among Shift,
+/// Ctrl and Alt (GLFW_MOD_* bits; Caps Lock and the like are ignored).
+inline bool key_pressed(const UiState& ui, int key, int mods = 0) {
+  for (const KeyPress& k : ui.key_presses)
+    if (k.key == key && (k.mods & 7) == mods) return true;
+  return false;
+}
 
 struct UndoEntry {
   Document before;

@@ -143,6 +143,10 @@ bool poll_weights(AppState& s) {
     }
   }
   if (!s.ui.worker.busy()) s.ui.worker_kinds.clear();
+  if (!s.ui.worker.busy() && !s.scene.binding && s.scene.posed) {  // a stand-in whose job failed or was cancelled
+    rebuild_pose(s);
+    changed = true;
+  }
   return changed;
 }
 
@@ -154,6 +158,9 @@ void wait_for_weights(AppState& s) {
 void maybe_auto_bind(AppState& s) {
   if (!s.ui.auto_bind || !s.has_character() || !s.has_cage() || s.document.coords == CoordKind::None) return;
   if (cached_binding(s, s.document.coords)) return;
+  const std::vector<CoordKind>& running = s.ui.worker_kinds;
+  if (s.ui.worker.busy() && std::find(running.begin(), running.end(), s.document.coords) != running.end())
+    return;  // already on its way (Compute Several)
   if (s.ui.worker.busy()) cancel_compute_weights(s);
   s.ui.worker.wait();
   poll_weights(s);

@@ -77,6 +77,17 @@ struct FlipCageOrientation {};
 struct SetAnimation {
   std::shared_ptr<const KeyframeTrack> track;
 };
+/// Replaces the pins on the character (an edited copy: added, removed or cleared pins). Every vertex
+/// must be a character vertex and every target finite.
+struct SetPins {
+  std::vector<PosePin> pins;
+};
+/// One step of a pin drag: the pins with the dragged pin's new target, and the cage pose solved for
+/// them (#C×3). The targets are kept as given (other pose edits move them with the character).
+struct PoseByPins {
+  std::vector<PosePin> pins;
+  Eigen::MatrixXd pose;
+};
 /// A whole document at once (an opened session: meshes, paths, pose and coordinates in one undo step),
 /// or an empty one (File > New). The pose must match the cage.
 struct ReplaceDocument {
@@ -85,7 +96,7 @@ struct ReplaceDocument {
 
 using Command = std::variant<TranslateSelection, RotateSelection, ScaleSelection, SetHandlePositions, SetCagePose,
                              ResetPose, SetCoords, ReplaceCharacter, ReplaceCage, ReplaceScene, FlipCageOrientation,
-                             SetAnimation, ReplaceDocument>;
+                             SetAnimation, SetPins, PoseByPins, ReplaceDocument>;
 
 /// Applies a document change. Consecutive applies with the same non-zero `gesture` (one mouse drag)
 /// make one undo step. Returns false, changing nothing, when the command cannot apply: pose edits
@@ -116,6 +127,24 @@ std::vector<int> selected_handles(const AppState& s);
 Eigen::RowVector3d selection_centroid(const AppState& s);
 /// The rows p of P mapped by p -> c + M (p - c), c their mean.
 Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::Matrix3d& M);
+
+// ---- Pins on the character (character_pins.cpp): posing by the character ----
+
+/// Pins character vertex `vertex` where it is shown now (one undo step, or part of `gesture`); the
+/// pin's index, that of the vertex's pin when it has one already, or -1 when it cannot (no character,
+/// out of range).
+int add_pin(AppState& s, long vertex, std::uint64_t gesture = 0);
+bool remove_pin(AppState& s, int pin);
+bool clear_pins(AppState& s);
+/// Where the pinned vertices are shown now (#pins×3).
+Eigen::MatrixXd pinned_vertex_positions(const AppState& s);
+/// Moves pin `pin`'s target and poses the cage so that every pin follows (FitPoseSolver, set up once
+/// per binding, pin set and hold set, and warm-started from the current pose). `final` false: the few
+/// iterations of a drag step; true: the solve to convergence that ends a drag. Reports why and
+/// returns false when it cannot: no binding, the cage locked, a failed solve.
+bool move_pin(AppState& s, int pin, const Eigen::RowVector3d& target, bool final, std::uint64_t gesture = 0);
+/// The cage vertices a pin drag keeps in place: the selected ones with PinSettings::hold_selection.
+std::vector<int> pin_holds(const AppState& s);
 
 // ---- Files (errors go to report(); a failed load changes nothing) ----
 

@@ -13,13 +13,26 @@ Scene::~Scene() = default;
 void rebuild_pose(AppState& s) {
   Scene& sc = s.scene;
   sc.binding = s.document.coords == CoordKind::None ? nullptr : cached_binding(s, s.document.coords);
-  sc.posed.reset();
-  if (sc.binding && sc.binding->vertex_count() == s.document.character->vertex_count() &&
-      sc.binding->cage_vertex_count() == s.cage_vertex_count()) {
+  const auto fits = [&](const std::shared_ptr<const Binding>& b) {
+    return b && b->vertex_count() == s.document.character->vertex_count() &&
+           b->cage_vertex_count() == s.cage_vertex_count();
+  };
+  if (!fits(sc.binding)) sc.binding.reset();
+  // While the document's type is computed, the last type's posed character stands in (when it is
+  // still a binding of this character and cage).
+  const bool binding_now = s.ui.worker.busy() && std::find(s.ui.worker_kinds.begin(), s.ui.worker_kinds.end(),
+                                                           s.document.coords) != s.ui.worker_kinds.end();
+  const bool stand_in = !sc.binding && binding_now && sc.posed && fits(sc.posed_binding) &&
+                        cached_binding(s, sc.posed_binding->kind()) == sc.posed_binding;
+  if (sc.binding) {
     sc.posed = std::make_unique<PosedCharacter>(*sc.binding);
+    sc.posed_binding = sc.binding;
+    sc.posed->set_pose(s.document.cage_pose);
+  } else if (stand_in) {
     sc.posed->set_pose(s.document.cage_pose);
   } else {
-    sc.binding.reset();
+    sc.posed.reset();
+    sc.posed_binding.reset();
   }
   ++s.revisions.character_pose;
   ++s.revisions.weight_field;

@@ -20,8 +20,9 @@ struct Change {
   bool rest_cage_moved = false;  ///< the rest cage's positions changed (cage editing), same topology
   bool coords = false;
   bool pose_all = false;
-  bool animation = false;  ///< the keyframe track
-  std::vector<int> moved;  ///< handles whose pose changed
+  bool animation = false;      ///< the keyframe track
+  std::vector<int> moved;      ///< handles whose pose changed
+  bool reanchor_pins = false;  ///< the character moved by other means than a pin drag: its pins follow it
 };
 
 bool pose_editable(const AppState& s) {
@@ -43,6 +44,27 @@ void move_pose(AppState& s, const std::vector<int>& handles, const Eigen::Matrix
   }
   for (size_t i = 0; i < handles.size(); ++i) d.cage_pose.row(handles[i]) = P.row(static_cast<long>(i));
   ch.moved = handles;
+  ch.reanchor_pins = true;
+}
+
+/// Pins of distinct character vertices with finite targets.
+bool pins_valid(const std::vector<PosePin>& pins, const std::shared_ptr<const Mesh>& character) {
+  const long n = character ? character->vertex_count() : 0;
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  for (const PosePin& p : pins) {
+    if (p.vertex < 0 || p.vertex >= n || !p.target.allFinite() || seen[static_cast<size_t>(p.vertex)]) return false;
+    seen[static_cast<size_t>(p.vertex)] = 1;
+  }
+  return true;
+}
+
+/// The pins' targets where their vertices are shown now (only while the character is posed: at rest
+/// because unbound it does not show where the pose puts it).
+void reanchor_pins(AppState& s) {
+  if (s.document.pins.empty() || !s.scene.posed) return;
+  const Eigen::MatrixXd& V = character_vertices(s);
+  for (PosePin& p : s.document.pins)
+    if (p.vertex < V.rows()) p.target = V.row(p.vertex);
 }
 
 Eigen::MatrixXd selected_positions(const AppState& s, const std::vector<int>& sel) {
@@ -123,18 +145,21 @@ struct Executor {
     if (s.document.cage_pose == s.document.cage->V) return false;
     s.document.cage_pose = s.document.cage->V;
     ch.pose_all = true;
+    ch.reanchor_pins = true;
     return true;
   }
   bool operator()(const SetCoords& c) {
     if (s.document.coords == c.kind) return false;
     s.document.coords = c.kind;
     ch.coords = true;
+    ch.reanchor_pins = true;
     return true;
   }
   bool operator()(const ReplaceCharacter& c) {
     if (!c.mesh || c.mesh->empty()) return false;
     s.document.character = c.mesh;
     s.document.character_path = c.path;
+    s.document.pins.clear();  // they name the old character's vertices
     ch.character = true;
     return true;
   }
@@ -144,6 +169,7 @@ struct Executor {
     s.document.cage_path = c.path;
     s.document.cage_pose = c.mesh->V;
     ch.cage = true;
+    ch.reanchor_pins = true;
     return true;
   }
   bool operator()(const ReplaceScene& c) {
@@ -153,6 +179,7 @@ struct Executor {
     s.document.cage = c.cage;
     s.document.cage_path = c.cage_path;
     s.document.cage_pose = c.cage->V;
+    s.document.pins.clear();
     ch.character = ch.cage = true;
     return true;
   }
@@ -164,6 +191,7 @@ struct Executor {
       if (d.cage_pose.rows() != d.cage->vertex_count() || d.cage_pose.cols() != 3 || !d.cage_pose.allFinite())
         return false;
     }
+    if (!pins_valid(d.pins, d.character)) return false;
     s.document = d;
     if (empty) s.document.cage_pose.resize(0, 3);
     ch.character = ch.cage = true;
@@ -176,6 +204,19 @@ struct Executor {
     flip_orientation(*flipped);
     s.document.cage = std::move(flipped);
     ch.cage = true;
+    ch.reanchor_pins = true;
+    return true;
+  }
+  bool operator()(const SetPins& c) {
+    if (!s.has_character() || !pins_valid(c.pins, s.document.character)) return false;
+    s.document.pins = c.pins;
+    return true;
+  }
+  bool operator()(const PoseByPins& c) {
+    if (!s.has_character() || c.pins.empty() || !pins_valid(c.pins, s.document.character)) return false;
+    if (!(*this)(SetCagePose{c.pose})) return false;
+    s.document.pins = c.pins;
+    ch.reanchor_pins = false;  // the targets are the drag's, not where the solve left the vertices
     return true;
   }
   bool operator()(const SetAnimation& c) {
@@ -201,6 +242,7 @@ void update_after(AppState& s, const Change& ch) {
     return;
   }
   if (ch.coords) {
+    maybe_auto_bind(s);  // a type not computed yet binds at once, keeping the pose
     rebuild_pose(s);
     return;
   }
@@ -234,6 +276,7 @@ bool apply(AppState& s, const Command& c, std::uint64_t gesture) {
   s.dirty = true;
   ++s.document_revision;
   update_after(s, ch);
+  if (ch.reanchor_pins) reanchor_pins(s);
   return true;
 }
 
@@ -264,6 +307,7 @@ void restore(AppState& s, Document d) {
     s.scene.vertices_outside = -1;
   }
   ++s.revisions.cage_pose;
+  maybe_auto_bind(s);
   rebuild_pose(s);
 }
 

@@ -13,6 +13,8 @@ const char* mode_name(Mode m) {
       return "Deselect";
     case Mode::Deform:
       return "Deform";
+    case Mode::Pin:
+      return "Pin";
     default:
       return "Camera";
   }
@@ -49,8 +51,15 @@ std::string mode_hint(const AppState& s, Mode m) {
             "axis";
       if (s.document.coords == CoordKind::None && !s.ui.cage_locked) h += " (No coords: editing the cage)";
       break;
+    case Mode::Pin:
+      if (s.document.coords == CoordKind::None)
+        h = "Pin: choose coordinates first: pins pose the character through them";
+      else
+        h = "Pin: click the character to pin it there, drag a pin (or any point) and the cage follows, right-click a "
+            "pin to remove it; hold X / Y / Z for one axis";
+      break;
   }
-  h += "   |   C camera, S select, R deselect, D deform; Shift / Alt / Ctrl held: select / deselect / deform; "
+  h += "   |   C camera, S select, R deselect, D deform, H pin; Shift / Alt / Ctrl held: select / deselect / deform; "
        "Ctrl+Z undo, Ctrl+Shift+Z redo, P snapshot";
   return h;
 }

@@ -71,6 +71,7 @@ Status session_from_state(const AppState& s, SessionData& out) {
   d.coords = doc.coords;
   d.coord_params = s.ui.coord_params;
   d.cage_pose = doc.cage_pose;
+  d.pins = doc.pins;
   const KeyframeTrack& track = animation_track(s);
   d.interpolation = track.interpolation();
   if (track.cage_vertex_count() == s.cage_vertex_count()) d.keyframes = track.keyframes();
@@ -125,7 +126,12 @@ Status apply_session(AppState& s, const SessionData& d, const std::string& name)
   }
   doc.character = character;
   doc.cage = cage;
+  for (const PosePin& p : d.pins)
+    if (p.vertex >= character->vertex_count())
+      return Status::error(name + ": pinned vertex " + std::to_string(p.vertex) + " is beyond the character's " +
+                           std::to_string(character->vertex_count()) + " vertices");
   doc.cage_pose = d.cage_pose;
+  doc.pins = d.pins;
   doc.coords = d.coords;
   doc.track = std::make_shared<const KeyframeTrack>(std::move(track));
 

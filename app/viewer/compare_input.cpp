@@ -104,9 +104,11 @@ void handle_compare_input(AppState& s, double mx, double my) {
   const bool second = view_uses_second_cage(s, k) && comparing(s);
   // In a Second cage view, undo and redo act on the second cage's pose.
   const ImGuiIO& io = ImGui::GetIO();
-  if (second && !io.WantCaptureKeyboard && io.KeyCtrl && !c.second_drag) {
-    if (ImGui::IsKeyPressed(GLFW_KEY_Z)) io.KeyShift ? redo_second_pose(s) : undo_second_pose(s);
-    if (ImGui::IsKeyPressed(GLFW_KEY_Y)) redo_second_pose(s);
+  if (second && !io.WantCaptureKeyboard && !c.second_drag) {
+    if (key_pressed(s.ui, GLFW_KEY_Z, GLFW_MOD_CONTROL)) undo_second_pose(s);
+    if (key_pressed(s.ui, GLFW_KEY_Z, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT) ||
+        key_pressed(s.ui, GLFW_KEY_Y, GLFW_MOD_CONTROL))
+      redo_second_pose(s);
   }
   handle_shortcuts(s, !second);
   if (second) {

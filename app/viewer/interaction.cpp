@@ -32,7 +32,22 @@ Eigen::Vector3d camera_axis(const AppState& s, int axis) {
   return to_eigen(axis == 0 ? c.right() : axis == 1 ? c.up() : c.forward());
 }
 
-bool pressed(int key) { return ImGui::IsKeyPressed(key, false); }
+/// The world motion of a drag of (dx, dy) pixels at point p: in the camera plane through p, one
+/// pixel there per pixel of the mouse; `axis` 0 / 1 keeps its camera X / Y part, 2 moves along the
+/// view (dragging up pushes away).
+Eigen::RowVector3d drag_offset(const AppState& s, const Eigen::RowVector3d& p, double dx, double dy, int axis) {
+  const render::Camera& cam = s.view.camera;
+  const Eigen::Vector3d right = to_eigen(cam.right()), up = to_eigen(cam.up());
+  const double px = cam.pixel_size_at({p[0], p[1], p[2]}, s.ui.canvas_height);
+  Eigen::Vector3d d = (dx * right - dy * up) * px;
+  if (axis == 0)
+    d = d.dot(right) * right;
+  else if (axis == 1)
+    d = d.dot(up) * up;
+  else if (axis == 2)
+    d = to_eigen(cam.forward()) * (-dy * px);
+  return d.transpose();
+}
 
 }  // namespace
 
@@ -47,18 +62,7 @@ bool deform_drag(AppState& s, int button, double dx, double dy, int axis, std::u
   if (selected_handles(s).empty() || (dx == 0.0 && dy == 0.0)) return false;
   const render::Camera& cam = s.view.camera;
   const Eigen::Vector3d right = to_eigen(cam.right()), up = to_eigen(cam.up()), forward = to_eigen(cam.forward());
-  if (button == 1) {
-    const Eigen::RowVector3d c = selection_centroid(s);
-    const double px = cam.pixel_size_at({c[0], c[1], c[2]}, s.ui.canvas_height);
-    Eigen::Vector3d d = (dx * right - dy * up) * px;
-    if (axis == 0)
-      d = d.dot(right) * right;
-    else if (axis == 1)
-      d = d.dot(up) * up;
-    else if (axis == 2)
-      d = forward * (-dy * px);  // dragging up pushes the selection away
-    return apply(s, TranslateSelection{d.transpose()}, gesture);
-  }
+  if (button == 1) return apply(s, TranslateSelection{drag_offset(s, selection_centroid(s), dx, dy, axis)}, gesture);
   // Rotation: half a turn per canvas height, like the camera's orbit.
   const double k = kPi / std::max(s.ui.canvas_height, 1);
   Eigen::Matrix3d R;
@@ -81,6 +85,14 @@ Eigen::Matrix3d drag_rotation(const render::Camera& cam, double dx, double dy, i
          Eigen::AngleAxisd(dy * k, to_eigen(cam.right())).toRotationMatrix();
 }
 
+bool pin_drag(AppState& s, int pin, double dx, double dy, int axis, bool final, std::uint64_t gesture) {
+  if (pin < 0 || pin >= static_cast<int>(s.document.pins.size())) return false;
+  const Eigen::RowVector3d t = s.document.pins[static_cast<size_t>(pin)].target;
+  const Eigen::RowVector3d d = drag_offset(s, t, dx, dy, axis);
+  if (d.isZero(0.0) && !final) return false;
+  return move_pin(s, pin, t + d, final, gesture);
+}
+
 bool deform_wheel(AppState& s, double notches, int axis, std::uint64_t gesture) {
   if (selected_handles(s).empty() || notches == 0.0) return false;
   ScaleSelection cmd;
@@ -92,42 +104,42 @@ bool deform_wheel(AppState& s, double notches, int axis, std::uint64_t gesture) 
 void handle_shortcuts(AppState& s, bool document_undo) {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantCaptureKeyboard) return;
-  const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-  // During a drag, keys are constraints (Ctrl held + Z is "deform about Z", not undo).
-  if (s.ui.drag.active) return;
-  if (ctrl) {
-    if (document_undo && pressed(GLFW_KEY_Z)) {
-      if (shift)
-        redo(s);
-      else
-        undo(s);
+  // During a drag, keys are constraints (Ctrl held + Z is "deform about Z", not undo). A drag whose
+  // button is already up ends this frame: a key tapped right after a click is a shortcut.
+  if (s.ui.drag.active && ImGui::IsMouseDown(s.ui.drag.button)) return;
+  const std::vector<KeyPress> presses = s.ui.key_presses;  // a shortcut may change the state
+  for (const KeyPress& k : presses) {
+    const bool ctrl = k.mods & GLFW_MOD_CONTROL, shift = k.mods & GLFW_MOD_SHIFT, alt = k.mods & GLFW_MOD_ALT;
+    if (ctrl) {
+      if (document_undo && k.key == GLFW_KEY_Z) shift ? redo(s) : undo(s);
+      if (document_undo && k.key == GLFW_KEY_Y) redo(s);
+      if (k.key == GLFW_KEY_A) select_all(s);
+      if (k.key == GLFW_KEY_O) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCharacter});
+      if (k.key == GLFW_KEY_N) request(s, {PendingAction::Kind::New});
+      if (k.key == GLFW_KEY_S && s.has_character() && s.has_cage()) {
+        if (shift)
+          open_file_dialog(s, FileAction::SaveSession);
+        else
+          save_session_or_ask(s);
+      }
+      if (k.key == GLFW_KEY_Q) s.ui.quit_requested = true;
+      continue;
     }
-    if (document_undo && pressed(GLFW_KEY_Y)) redo(s);
-    if (pressed(GLFW_KEY_A)) select_all(s);
-    if (pressed(GLFW_KEY_O)) request(s, {PendingAction::Kind::OpenDialog, FileAction::OpenCharacter});
-    if (pressed(GLFW_KEY_N)) request(s, {PendingAction::Kind::New});
-    if (pressed(GLFW_KEY_S) && s.has_character() && s.has_cage()) {
-      if (shift)
-        open_file_dialog(s, FileAction::SaveSession);
-      else
-        save_session_or_ask(s);
+    if (alt) continue;
+    if (!shift) {
+      if (k.key == GLFW_KEY_C) s.ui.mode = Mode::Camera;
+      if (k.key == GLFW_KEY_S) s.ui.mode = Mode::Select;
+      if (k.key == GLFW_KEY_R) s.ui.mode = Mode::Deselect;
+      if (k.key == GLFW_KEY_D) s.ui.mode = Mode::Deform;
+      if (k.key == GLFW_KEY_H) s.ui.mode = Mode::Pin;
     }
-    if (pressed(GLFW_KEY_Q)) s.ui.quit_requested = true;
-    return;
+    if (k.key == GLFW_KEY_F) frame_all(s);
+    if (k.key == GLFW_KEY_P) s.ui.snapshot_requested = true;
+    if (k.key == GLFW_KEY_W) s.view.render.wireframe = !s.view.render.wireframe;
+    if (k.key == GLFW_KEY_V) s.view.render.show_weights = !s.view.render.show_weights;
+    if (k.key == GLFW_KEY_ESCAPE) deselect_all(s);
+    if (k.key == GLFW_KEY_F1) s.ui.show_help = !s.ui.show_help;
   }
-  if (io.KeyAlt) return;
-  if (!shift) {
-    if (pressed(GLFW_KEY_C)) s.ui.mode = Mode::Camera;
-    if (pressed(GLFW_KEY_S)) s.ui.mode = Mode::Select;
-    if (pressed(GLFW_KEY_R)) s.ui.mode = Mode::Deselect;
-    if (pressed(GLFW_KEY_D)) s.ui.mode = Mode::Deform;
-  }
-  if (pressed(GLFW_KEY_F)) frame_all(s);
-  if (pressed(GLFW_KEY_P)) s.ui.snapshot_requested = true;
-  if (pressed(GLFW_KEY_W)) s.view.render.wireframe = !s.view.render.wireframe;
-  if (pressed(GLFW_KEY_V)) s.view.render.show_weights = !s.view.render.show_weights;
-  if (pressed(GLFW_KEY_ESCAPE)) deselect_all(s);
-  if (pressed(GLFW_KEY_F1)) s.ui.show_help = !s.ui.show_help;
 }
 
 std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, double my, bool select_document) {
@@ -139,7 +151,8 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
   s.ui.mouse_in_canvas = inside && free_mouse;
   s.ui.mouse_x = mx;
   s.ui.mouse_y = my;
-  const Mode mode = effective_mode(s, io.KeyShift, io.KeyAlt, io.KeyCtrl);
+  Mode mode = effective_mode(s, io.KeyShift, io.KeyAlt, io.KeyCtrl);
+  if (mode == Mode::Pin && comparing(s)) mode = Mode::Camera;  // pins live in the single view
   const double click_slop = 3.0 * s.ui.pixel_scale;
 
   if (!d.active) {
@@ -153,6 +166,17 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
       d.start_x = d.last_x = mx;
       d.start_y = d.last_y = my;
       if (mode == Mode::Deform) d.gesture = begin_gesture(s);
+      if (mode == Mode::Pin && b == 0) {
+        // Grab a pin, or pin the character point under the mouse and grab that (one undo step with the drag).
+        d.gesture = begin_gesture(s);
+        d.pin = pick_pin(s, mx, my);
+        if (d.pin < 0) {
+          const int v = probe_vertex(s, mx, my);
+          const int before = static_cast<int>(s.document.pins.size());
+          if (v >= 0) d.pin = add_pin(s, v, d.gesture);
+          d.pin_added = d.pin >= before;
+        }
+      }
       break;
     }
     if (!d.active && io.MouseWheel != 0.0f) {
@@ -175,8 +199,10 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
   if (dx != 0.0 || dy != 0.0) {
     if (d.button == 2 || (d.mode != Mode::Deform && d.button == 1)) {
       s.view.camera.pan(dx, dy, s.ui.canvas_height);
-    } else if (d.mode == Mode::Camera && d.button == 0) {
+    } else if ((d.mode == Mode::Camera || (d.mode == Mode::Pin && d.pin < 0)) && d.button == 0) {
       s.view.camera.orbit(dx, dy, s.ui.canvas_height);
+    } else if (d.mode == Mode::Pin && d.button == 0) {
+      pin_drag(s, d.pin, dx, dy, held_axis(), false, d.gesture);
     } else if (d.mode == Mode::Deform) {
       deform_drag(s, d.button, dx, dy, held_axis(), d.gesture);
     }
@@ -189,6 +215,10 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
   if (!ImGui::IsMouseDown(d.button)) {
     if (selecting && !select_document) {
       if (d.moved) finished = SelectionRectangle{d.start_x, d.start_y, mx, my, d.mode == Mode::Select};
+    } else if (d.mode == Mode::Pin) {
+      const bool dragged = mx != d.start_x || my != d.start_y;
+      if (d.button == 0 && d.pin >= 0 && dragged) pin_drag(s, d.pin, 0.0, 0.0, -1, true, d.gesture);
+      if (d.button == 1 && !d.moved) remove_pin(s, pick_pin(s, mx, my));
     } else if (selecting) {
       const SelectOp op = d.mode == Mode::Select ? SelectOp::Add : SelectOp::Remove;
       if (d.moved)

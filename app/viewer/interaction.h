@@ -33,6 +33,10 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mouse_
 /// scripts and tests: right button translates in the camera plane, left rotates about the
 /// barycentre; `axis` 0/1/2 constrains to the camera's X / Y / Z, -1 for none.
 bool deform_drag(AppState& s, int button, double dx, double dy, int axis, std::uint64_t gesture);
+/// A pin drag's step in Pin mode: moves pin `pin`'s target by (dx, dy) pixels in the camera plane
+/// through it (`axis` as for deform_drag) and poses the cage for the pins (move_pin); `final` ends the
+/// drag with a solve to convergence.
+bool pin_drag(AppState& s, int pin, double dx, double dy, int axis, bool final, std::uint64_t gesture);
 /// Wheel notches in Deform mode: scales the selection about its centroid, 1% a notch.
 bool deform_wheel(AppState& s, double notches, int axis, std::uint64_t gesture);
 

@@ -37,6 +37,23 @@ int pick_handle(const AppState& s, double x, double y) {
   return best;
 }
 
+int pick_pin(const AppState& s, double x, double y) {
+  const Eigen::MatrixXd P = pinned_vertex_positions(s);
+  const double r = kPinRadiusPixels * s.ui.pixel_scale + 2.0;
+  int best = -1;
+  double best_depth = std::numeric_limits<double>::infinity();
+  for (long k = 0; k < P.rows(); ++k) {
+    const Eigen::Vector3d q = project_to_canvas(s, P.row(k));
+    if (q.z() < 0.0 || q.z() > 1.0) continue;
+    const double d2 = (q.x() - x) * (q.x() - x) + (q.y() - y) * (q.y() - y);
+    if (d2 <= r * r && q.z() < best_depth) {
+      best_depth = q.z();
+      best = static_cast<int>(k);
+    }
+  }
+  return best;
+}
+
 std::vector<int> handles_in_rectangle(const AppState& s, double x0, double y0, double x1, double y1) {
   if (!s.has_cage()) return {};
   return points_in_rectangle(s.view.camera, s, s.document.cage_pose, x0, y0, x1, y1);

@@ -11,6 +11,8 @@ namespace cagelab::app {
 /// The handle whose sphere (or a few pixels around its centre) is under (x, y), the nearest to the
 /// eye when several are; -1 when none.
 int pick_handle(const AppState& s, double x, double y);
+/// The pin (on the character) drawn under (x, y), the nearest to the eye when several are; -1 when none.
+int pick_pin(const AppState& s, double x, double y);
 /// Handles whose centres project inside the rectangle spanned by the two corners (in front of the eye).
 std::vector<int> handles_in_rectangle(const AppState& s, double x0, double y0, double x1, double y1);
 /// The same for the points P (#P×3) seen by `cam` in a canvas of the UI state's size.

@@ -42,7 +42,10 @@ struct ViewerCallbacks {
   static void cursor(GLFWwindow* w, double, double) { bump(w); }
   static void button(GLFWwindow* w, int, int, int) { bump(w); }
   static void scroll(GLFWwindow* w, double, double) { bump(w); }
-  static void key(GLFWwindow* w, int, int, int, int) { bump(w); }
+  static void key(GLFWwindow* w, int key, int, int action, int mods) {
+    if (Viewer* v = viewer(w); v && action == GLFW_PRESS) v->state_->ui.key_presses.push_back({key, mods});
+    bump(w);
+  }
   static void character(GLFWwindow* w, unsigned int) { bump(w); }
   static void focus(GLFWwindow* w, int) { bump(w); }
   static void enter(GLFWwindow* w, int) { bump(w); }
@@ -474,6 +477,7 @@ bool Viewer::frame() {
   const bool busy = s.ui.worker.busy() || s.ui.cage_gen.task.busy() || s.ui.drag.active ||
                     options_.quit_after_frames > 0 || benchmarking_ || !dropped_.empty() || options_.hidden ||
                     s.animation.playing || animation_job_running(s) || metrics_pending(s);
+  s.ui.key_presses.clear();  // the key callback collects this frame's presses
   if (busy || idle_frames_ < 3)
     glfwPollEvents();
   else

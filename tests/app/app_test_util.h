@@ -40,6 +40,9 @@ inline const DefaultScene& default_scene() {
   return scene;
 }
 
+/// The bounding-box diagonal of the default character (the scale of tolerances).
+inline double scene_scale() { return cagelab::bbox_diagonal(default_scene().character->V); }
+
 /// A state holding the default scene, bound with mean value coordinates (no background work).
 inline void open_default_scene(cagelab::app::AppState& s) {
   const DefaultScene& d = default_scene();

@@ -13,10 +13,9 @@ using namespace cagelab;
 using namespace cagelab::app;
 using cagelab_test::default_scene;
 using cagelab_test::open_default_scene;
+using cagelab_test::scene_scale;
 
 namespace {
-
-double scene_scale() { return bbox_diagonal(default_scene().character->V); }
 
 /// Largest vertex distance between the shown character and the core's one-shot deform of the pose.
 double deviation_from_core(const AppState& s) {
@@ -269,6 +268,39 @@ TEST_CASE("background binding reports progress, can be cancelled, and switching 
   CHECK(cached_binding(t, CoordKind::Green) == nullptr);
   CHECK(t.scene.binding == nullptr);
   CHECK(t.ui.messages.empty());  // cancelling is not an error
+}
+
+TEST_CASE("choosing a type not computed yet binds it at once and keeps the pose", "[app][coords]") {
+  AppState s;
+  open_default_scene(s);  // bound with mean value coordinates
+  s.ui.auto_bind = true;
+  const std::vector<int> by_x = handles_by_x(s);
+  select_handles(s, {by_x[0], by_x[1]}, SelectOp::Replace);
+  REQUIRE(apply(s, TranslateSelection{Eigen::RowVector3d(0.0, 0.3, 0.0)}));
+  const Eigen::MatrixXd posed_mvc = character_vertices(s);
+  const Eigen::MatrixXd pose = s.document.cage_pose;
+  REQUIRE((posed_mvc - default_scene().character->V).rowwise().norm().maxCoeff() > 0.1);
+
+  REQUIRE(apply(s, SetCoords{CoordKind::Green}));
+  CHECK(s.scene.binding == nullptr);
+  REQUIRE(s.ui.worker.busy());  // binding started by the choice
+  // Meanwhile the mean value pose stands in: the character does not drop back to rest.
+  CHECK((character_vertices(s) - posed_mvc).rowwise().norm().maxCoeff() < 1e-9 * scene_scale());
+  wait_for_weights(s);
+  REQUIRE(s.scene.binding != nullptr);
+  CHECK(s.scene.binding->kind() == CoordKind::Green);
+  CHECK(s.document.cage_pose == pose);
+  CHECK(deviation_from_core(s) < 1e-5 * scene_scale());
+  CHECK((character_vertices(s) - default_scene().character->V).rowwise().norm().maxCoeff() > 0.1);
+
+  // A job that is cancelled leaves no stand-in: the character shows its rest pose, unbound.
+  REQUIRE(apply(s, SetCoords{CoordKind::Harmonic}));
+  REQUIRE(s.ui.worker.busy());
+  cancel_compute_weights(s);
+  wait_for_weights(s);
+  CHECK(s.scene.binding == nullptr);
+  CHECK(s.scene.posed == nullptr);
+  CHECK(character_vertices(s) == default_scene().character->V);
 }
 
 TEST_CASE("harmonic coordinates bind in the background on the chosen grid", "[app][harmonic]") {

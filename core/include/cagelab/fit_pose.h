@@ -50,6 +50,7 @@
 #include "binding.h"
 #include "binding_layout.h"
 #include "coord_types.h"
+#include "pose_pin.h"
 #include "status.h"
 
 namespace cagelab {
@@ -82,12 +83,6 @@ struct FitPoseOptions {
   }
 };
 
-/// A character vertex (its row in the binding) and where it should go.
-struct PosePin {
-  long vertex = 0;
-  Eigen::RowVector3d target = Eigen::RowVector3d::Zero();
-};
-
 /// Solves cage poses for one binding, pin set and lock set; reusable across drag steps (only the
 /// targets and the start pose change). Holds copies of what it needs: the binding may go away.
 class FitPoseSolver {
@@ -108,6 +103,13 @@ class FitPoseSolver {
 
   /// The pinned vertices' positions (#pins×3) under a cage pose P (#C×3).
   Eigen::MatrixXd pinned_positions(const Eigen::MatrixXd& P) const;
+
+  /// When later solves stop (FitPoseOptions::iterations, tolerance); setup's factors stay. A drag
+  /// solves with FitPoseOptions::drag()'s few iterations and finishes with the defaults on release.
+  void set_stopping(int iterations, double tolerance) {
+    options_.iterations = std::max(iterations, 1);
+    options_.tolerance = tolerance;
+  }
 
   bool ready() const { return nc_ > 0; }
   long pin_count() const { return static_cast<long>(pins_.size()); }
