@@ -13,8 +13,9 @@ set(CAGELAB_TEST_DEFS CAGELAB_SHARED_DATA="${CAGELAB_SHARED_DATA}"
 # links only the core) and cagelab_app_tests (tests/app, links the app library). ctest still runs every
 # test file on its own, through the tag Catch gives each test from its file name ("[#test_read_obj]").
 set(CAGELAB_TEST_PCH <catch2/catch.hpp> <Eigen/Dense> <string> <vector>)
-# Test cases tagged [heavy] (whole real datasets through slow pipelines) run in the optimised build
-# only; under the sanitizers the same code paths are covered by the smaller cases.
+# Test cases tagged [heavy] (whole real datasets through slow pipelines, or a second pass over code
+# paths another case of the file covers) run in the optimised build only; under the sanitizers the
+# same code paths are covered by the smaller cases.
 set(CAGELAB_TEST_FILTER_EXTRA "")
 if(CAGELAB_SANITIZE)
   set(CAGELAB_TEST_FILTER_EXTRA "~[heavy]")
@@ -115,3 +116,11 @@ if(TARGET cagelab_python)
       "PYTHONPATH=$<TARGET_FILE_DIR:cagelab_python>;CAGELAB_EXE=$<TARGET_FILE:cagelab>;CAGELAB_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;CAGELAB_ASSETS=${CMAKE_SOURCE_DIR}/assets")
   endforeach()
 endif()
+
+# The longest tests start first, so that none of them runs alone at the end while the other core waits.
+foreach(t cli_bench_csv cli_deform_streams core_test_cage_gen core_test_local_barycentric core_test_stream_bind
+          core_test_green core_test_mean_value cli_every_coord_type cli_cage core_test_bounded_biharmonic)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES COST 100)
+  endif()
+endforeach()

@@ -275,7 +275,7 @@ TEST_CASE("generate_cage: thin legs get their own parts of the cage", "[cage_gen
   CHECK(cagelab_test::winding(cage, Eigen::Vector3d(0.6, 0, -0.75)) < 0.5);
 }
 
-TEST_CASE("generate_cage: the vertex count follows the target", "[cage_gen]") {
+TEST_CASE("generate_cage: the vertex count follows the target", "[cage_gen][heavy]") {
   const Mesh animal = gen_legged_character();
   for (long target : {60L, 150L, 400L}) gen_require_valid(animal, target, "legged character");
 }
@@ -291,7 +291,7 @@ TEST_CASE("generate_cage: the cage binds, and MVC and Green reproduce the charac
   }
 }
 
-TEST_CASE("generate_cage: the bundled character", "[cage_gen]") {
+TEST_CASE("generate_cage: the bundled character", "[cage_gen][heavy]") {
   Mesh character;
   REQUIRE(cagelab::read_mesh(std::string(CAGELAB_ASSETS) + "/character.obj", character).ok);
   gen_require_valid(character, 150, "assets/character.obj");

@@ -44,7 +44,8 @@ TEST_CASE("lbc: non-negative, a partition of unity, linear reproduction improvin
   }
 }
 
-TEST_CASE("lbc: the hat functions on the cage; more local than mean value and harmonic coordinates", "[coords]") {
+TEST_CASE("lbc: the hat functions on the cage; more local than mean value and harmonic coordinates",
+          "[coords][heavy]") {
   const Mesh cage = cagelab_test::bumpy_sphere(1);
   Eigen::MatrixXd P, hats, Wf;
   cagelab_test::points_on_faces(cage, P, hats);
