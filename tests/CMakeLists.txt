@@ -77,10 +77,15 @@ foreach(src ${CAGELAB_CORE_TESTS})
     list(APPEND other_files ${src})
   endif()
 endforeach()
-# Three groups, so that the two cores share the long compilations (under the sanitizers one group of
-# every kernel took seven minutes on one core while the other had nothing left to do).
-cagelab_test_executable(cagelab_core_tests core GROUP=bind ${bind_files} GROUP=kernels ${kernel_files}
-                        GROUP=files ${other_files})
+# Under the sanitizers (-O1) one group holds every kernel, compiled once: split in two (bind users and
+# kernel tests) it took 550 CPU-s instead of 413, each half instantiating the kernels again. test.sh
+# builds it while the Release tests and the fuzzers run on the other core.
+if(CAGELAB_SANITIZE)
+  cagelab_test_executable(cagelab_core_tests core GROUP=kernels ${bind_files} ${kernel_files} GROUP=files ${other_files})
+else()
+  cagelab_test_executable(cagelab_core_tests core GROUP=bind ${bind_files} GROUP=kernels ${kernel_files}
+                          GROUP=files ${other_files})
+endif()
 target_link_libraries(cagelab_core_tests PRIVATE cagelab::core cagelab_catch_main)
 
 if(CAGELAB_BUILD_APP)

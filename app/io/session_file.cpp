@@ -209,6 +209,41 @@ std::vector<PosePin> pin_list(const json& j, const std::string& where) {
   return pins;
 }
 
+/// An [x, y, z] of finite numbers within the coordinate limit.
+Eigen::RowVector3d point3(const json& j, const std::string& where) {
+  const std::array<double, 3> t = vec<3>(j, where);
+  for (size_t c = 0; c < 3; ++c)
+    if (!within_limit(t[c], kMaxCoordinate)) fail(index_path(where, c), too_large_text("", t[c], kMaxCoordinate));
+  return Eigen::RowVector3d(t[0], t[1], t[2]);
+}
+
+constexpr const char* kPivotNames[] = {"selection", "point", "cursor"};
+
+/// "posing": the pivot, the 3D cursor, symmetry and the falloff; each member optional.
+void read_posing(const json& j, SessionData& d) {
+  const std::string w = "\"posing\"";
+  if (!j.is_object()) fail(w, "expected an object");
+  if (const json* p = optional_member(j, w, "pivot")) {
+    const std::string& name = text(*p, key_path(w, "pivot"));
+    const auto* end = std::end(kPivotNames);
+    const auto* it = std::find(std::begin(kPivotNames), end, name);
+    if (it == end) fail(key_path(w, "pivot"), "'" + name + "' is not selection, point or cursor");
+    d.pivot = static_cast<int>(it - std::begin(kPivotNames));
+  }
+  if (const json* p = optional_member(j, w, "point")) d.pivot_point = point3(*p, key_path(w, "point"));
+  if (const json* p = optional_member(j, w, "cursor")) d.cursor = point3(*p, key_path(w, "cursor"));
+  if (const json* p = optional_member(j, w, "symmetry")) d.symmetry = boolean(*p, key_path(w, "symmetry"));
+  if (const json* p = optional_member(j, w, "plane")) {
+    const std::string pw = key_path(w, "plane");
+    const Eigen::RowVector3d n = point3(member(*p, pw, "normal"), key_path(pw, "normal"));
+    if (!(n.norm() > 1e-12)) fail(key_path(pw, "normal"), "the normal is zero");
+    d.plane.normal = n.transpose().normalized();
+    d.plane.offset = number_in(member(*p, pw, "offset"), key_path(pw, "offset"), -kMaxCoordinate, kMaxCoordinate);
+  }
+  if (const json* p = optional_member(j, w, "falloff"))
+    d.falloff = number_in(*p, key_path(w, "falloff"), 0.0, kMaxCoordinate);
+}
+
 /// A file reference: {"path", "absolute"} or a plain path string. The path is taken relative to the
 /// session folder first, then the absolute one; the first that exists wins.
 std::string file_path(const json& j, const std::string& where, const std::string& session_folder, bool check_files) {
@@ -323,6 +358,7 @@ SessionData read_session(const json& j, const std::string& folder, bool check_fi
   const long count = integer_in(member(j, "", "cage_vertex_count"), "\"cage_vertex_count\"", 4, 1L << 26);
   d.cage_pose = pose_rows(member(j, "", "pose"), "\"pose\"", count);
   if (const json* pins = optional_member(j, "", "pins")) d.pins = pin_list(*pins, "\"pins\"");
+  if (const json* posing = optional_member(j, "", "posing")) read_posing(*posing, d);
 
   if (const json* a = optional_member(j, "", "animation")) {
     const std::string w = "\"animation\"";
@@ -409,6 +445,13 @@ std::string session_to_json(const SessionData& d, const std::string& session_fol
       pins.push_back({{"vertex", p.vertex}, {"target", {p.target[0], p.target[1], p.target[2]}}});
     j["pins"] = pins;
   }
+  j["posing"] = {
+      {"pivot", kPivotNames[std::clamp(d.pivot, 0, 2)]},
+      {"point", {d.pivot_point[0], d.pivot_point[1], d.pivot_point[2]}},
+      {"cursor", {d.cursor[0], d.cursor[1], d.cursor[2]}},
+      {"symmetry", d.symmetry},
+      {"plane", {{"normal", {d.plane.normal[0], d.plane.normal[1], d.plane.normal[2]}}, {"offset", d.plane.offset}}},
+      {"falloff", d.falloff}};
   json keys = json::array();
   for (const Keyframe& k : d.keyframes) keys.push_back({{"time", k.time}, {"pose", matrix_rows(k.pose)}});
   j["animation"] = {

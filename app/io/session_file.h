@@ -12,6 +12,8 @@
 //     "cage_vertex_count": 8,
 //     "pose": [[x, y, z], ...],           // #C rows, full precision
 //     "pins": [{"vertex": 12, "target": [x, y, z]}],   // pins on the character (optional)
+//     "posing": {"pivot": "selection", "point": [x, y, z], "cursor": [x, y, z], "symmetry": false,
+//                "plane": {"normal": [1, 0, 0], "offset": 0}, "falloff": 0},   // (optional)
 //     "animation": {"interpolation": "linear", "time": 0.5, "keyframes": [{"time": 0, "pose": [[...]]}]},
 //     "camera": {"target": [x, y, z], "distance": d, "rotation": [w, x, y, z], "fov_y_degrees": f},
 //     "view": {"draw_character": true, ...}
@@ -27,6 +29,7 @@
 #include "cagelab/coord_types.h"
 #include "cagelab/keyframe_track.h"
 #include "cagelab/pose_pin.h"
+#include "cagelab/symmetry.h"
 #include "cagelab/status.h"
 #include "render/render_options.h"
 
@@ -59,6 +62,13 @@ struct SessionData {
   CoordParams coord_params;   ///< the parameters of the coordinate types (the harmonic grid)
   Eigen::MatrixXd cage_pose;  ///< #C×3
   std::vector<PosePin> pins;  ///< pins on the character (distinct vertices; checked against it when applied)
+  /// The posing tools (app_state.h's PosingTools, as plain data here).
+  int pivot = 0;  ///< 0 selection centre, 1 picked point, 2 3D cursor
+  Eigen::RowVector3d pivot_point = Eigen::RowVector3d::Zero();
+  Eigen::RowVector3d cursor = Eigen::RowVector3d::Zero();
+  bool symmetry = false;
+  MirrorPlane plane;
+  double falloff = 0.0;
   Interpolation interpolation = Interpolation::Linear;
   std::vector<Keyframe> keyframes;  ///< sorted by time, each pose #C×3
   double animation_time = 0.0;

@@ -2,6 +2,7 @@
 // the weight probe's tooltip and the binding progress.
 #include "app/state/commands.h"
 #include "app/panels/panels.h"
+#include "app/state/gizmo.h"
 #include "app/viewer/picking.h"
 
 namespace cagelab::app {
@@ -35,6 +36,94 @@ void draw_pins(const AppState& s, ImDrawList* dl, float to_ui) {
     dl->AddCircle(a, r, IM_COL32(40, 20, 0, 255), 0, 1.5f);
     if (k == dragged) dl->AddCircle(a, r + 3.0f, IM_COL32(255, 255, 255, 255), 0, 2.0f);
   }
+}
+
+/// The posing tools over the canvas: the 3D cursor (a red and white ring), the pivot when it is not the
+/// selection's centre (a cross), and the soft selection's share on each handle it reaches (an orange
+/// ring, as opaque as the share).
+void draw_posing_markers(AppState& s, ImDrawList* dl, float to_ui) {
+  if (comparing(s) || !s.has_cage()) return;
+  const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
+  auto screen = [&](const Eigen::RowVector3d& p, bool& visible) {
+    const Eigen::Vector3d q = project_to_canvas(s, p);
+    visible = q.z() >= 0.0 && q.z() <= 1.0;
+    return ImVec2(o.x + static_cast<float>(q.x()) * to_ui, o.y + static_cast<float>(q.y()) * to_ui);
+  };
+  const PosingTools& t = s.document.tools;
+  bool seen = false;
+  if (t.pivot == PosingTools::Pivot::Cursor || s.ui.place_next == UiState::Place::Cursor) {
+    const ImVec2 c = screen(t.cursor, seen);
+    if (seen) {
+      dl->AddCircle(c, 9.0f, IM_COL32(255, 255, 255, 255), 0, 2.0f);
+      dl->AddCircle(c, 7.0f, IM_COL32(230, 40, 40, 255), 0, 2.0f);
+      dl->AddLine(ImVec2(c.x - 13, c.y), ImVec2(c.x - 4, c.y), IM_COL32(20, 20, 20, 255), 1.5f);
+      dl->AddLine(ImVec2(c.x + 4, c.y), ImVec2(c.x + 13, c.y), IM_COL32(20, 20, 20, 255), 1.5f);
+      dl->AddLine(ImVec2(c.x, c.y - 13), ImVec2(c.x, c.y - 4), IM_COL32(20, 20, 20, 255), 1.5f);
+      dl->AddLine(ImVec2(c.x, c.y + 4), ImVec2(c.x, c.y + 13), IM_COL32(20, 20, 20, 255), 1.5f);
+    }
+  }
+  if (t.pivot == PosingTools::Pivot::Point) {
+    const ImVec2 c = screen(t.point, seen);
+    if (seen) {
+      dl->AddLine(ImVec2(c.x - 8, c.y - 8), ImVec2(c.x + 8, c.y + 8), IM_COL32(80, 255, 120, 255), 2.5f);
+      dl->AddLine(ImVec2(c.x - 8, c.y + 8), ImVec2(c.x + 8, c.y - 8), IM_COL32(80, 255, 120, 255), 2.5f);
+      dl->AddCircle(c, 5.0f, IM_COL32(10, 40, 10, 255), 0, 1.5f);
+    }
+  }
+  if (t.falloff > 0.0 && s.view.render.draw_handles) {
+    const Eigen::VectorXd w = edit_weights(s);
+    const float r = 9.0f;
+    for (long i = 0; i < w.size(); ++i) {
+      if (!(w[i] > 0.0 && w[i] < 1.0)) continue;
+      const ImVec2 c = screen(s.document.cage_pose.row(i), seen);
+      if (seen) dl->AddCircle(c, r, IM_COL32(255, 140, 0, static_cast<int>(60 + 195 * w[i])), 0, 2.5f);
+    }
+  }
+}
+
+/// The transform gizmo (gizmo.h) at the pivot; the handle under the mouse, or the one dragged, in yellow.
+void draw_gizmo(const AppState& s, ImDrawList* dl, float to_ui) {
+  const GizmoLayout g = gizmo_layout(s);
+  if (!g.visible) return;
+  const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
+  auto at = [&](const Eigen::Vector2d& p) {
+    return ImVec2(o.x + static_cast<float>(p.x()) * to_ui, o.y + static_cast<float>(p.y()) * to_ui);
+  };
+  const CanvasDrag& d = s.ui.drag;
+  GizmoPart hot = d.active ? GizmoPart{static_cast<GizmoPart::Kind>(d.gizmo_part), d.gizmo_axis}
+                           : pick_gizmo(g, s.ui.mouse_x, s.ui.mouse_y, s.ui.pixel_scale);
+  if (!s.ui.mouse_in_canvas && !d.active) hot = GizmoPart{};
+  const ImU32 axis_colour[3] = {IM_COL32(235, 60, 60, 255), IM_COL32(90, 220, 70, 255), IM_COL32(70, 130, 255, 255)};
+  const ImU32 yellow = IM_COL32(255, 230, 60, 255);
+  const ImVec2 c = at(g.centre);
+  for (int a = 0; a < 3; ++a) {
+    const ImU32 col =
+        hot == GizmoPart{GizmoPart::Axis, a} || hot == GizmoPart{GizmoPart::Ring, a} ? yellow : axis_colour[a];
+    if (g.kind == GizmoKind::Rotate) {
+      std::vector<ImVec2> pts;
+      for (const Eigen::Vector2d& p : g.ring[a]) pts.push_back(at(p));
+      dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 2.5f);
+      continue;
+    }
+    if (!g.axis_usable[a]) continue;
+    const ImVec2 tip = at(g.tip[a]);
+    dl->AddLine(ImVec2(c.x + 0.2f * (tip.x - c.x), c.y + 0.2f * (tip.y - c.y)), tip, col, 3.0f);
+    const float dx = tip.x - c.x, dy = tip.y - c.y, len = std::max(1e-3f, std::hypot(dx, dy));
+    const ImVec2 u(dx / len, dy / len), n(-u.y, u.x);
+    if (g.kind == GizmoKind::Move) {  // an arrowhead
+      dl->AddTriangleFilled(ImVec2(tip.x + 12 * u.x, tip.y + 12 * u.y), ImVec2(tip.x + 5 * n.x, tip.y + 5 * n.y),
+                            ImVec2(tip.x - 5 * n.x, tip.y - 5 * n.y), col);
+      const std::array<Eigen::Vector2d, 4>& q = g.plane[a];
+      const ImU32 fill = hot == GizmoPart{GizmoPart::Plane, a} ? (yellow & 0x00ffffff) | 0xa0000000
+                                                               : (axis_colour[a] & 0x00ffffff) | 0x60000000;
+      dl->AddQuadFilled(at(q[0]), at(q[1]), at(q[2]), at(q[3]), fill);
+    } else {  // a box
+      dl->AddRectFilled(ImVec2(tip.x - 5, tip.y - 5), ImVec2(tip.x + 5, tip.y + 5), col);
+    }
+  }
+  const bool centre_hot = hot == GizmoPart{GizmoPart::Centre, -1};
+  dl->AddCircleFilled(c, 5.0f, centre_hot ? yellow : IM_COL32(240, 240, 240, 230));
+  dl->AddCircle(c, 5.0f, IM_COL32(20, 20, 20, 255), 0, 1.5f);
 }
 
 }  // namespace
@@ -86,6 +175,8 @@ void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   }
 
   draw_pins(s, dl, to_ui);
+  draw_posing_markers(s, dl, to_ui);
+  draw_gizmo(s, dl, to_ui);
 
   // Rectangle selection in progress.
   const CanvasDrag& d = s.ui.drag;

@@ -123,6 +123,13 @@ void draw_fbx_importer_panel(AppState& s) {
   if (ImGui::Button("Import", ImVec2(-1, 0))) import_picked_meshes(s);
   ImGui::EndDisabled();
   if (!ok && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", why.c_str());
+  // A scene without a cage: the character alone, then Generate cage.
+  const bool character_picked = f.character >= 0 && f.character < static_cast<long>(f.scene->meshes.size());
+  ImGui::BeginDisabled(!character_picked || reading);
+  if (ImGui::Button("Import the character alone", ImVec2(-1, 0))) import_picked_character(s);
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Without a cage (the document's cage closes); Generate cage in the Cage panel makes one");
   ImGui::PopID();
 }
 

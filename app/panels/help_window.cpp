@@ -11,6 +11,8 @@ const Shortcut* shortcuts(int* count) {
       {"D", "Deform mode: right drag moves, left drag rotates, wheel scales the selection"},
       {"H", "Pin mode: click the character to pin a point, drag a pin and the cage follows"},
       {"Right click (Pin)", "Remove the pin under the mouse"},
+      {"G", "Gizmo on the selection: move, rotate, scale, off (drag an axis, plane, ring or the centre)"},
+      {"Esc", "Cancel Pick pivot / Place cursor, else deselect all"},
       {"Shift (held)", "Select from any mode; the previous mode returns on release"},
       {"Alt (held)", "Deselect from any mode"},
       {"Ctrl (held)", "Deform from any mode"},

@@ -45,6 +45,113 @@ void draw_pin_tools(AppState& s) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Lower follows the pins more closely; higher keeps the cage's shape");
 }
 
+/// Applies edited posing tools; a slider's drag is one undo step (UiState::tools_gesture).
+void set_tools(AppState& s, const PosingTools& t, bool dragging) {
+  if (dragging && s.ui.tools_gesture == 0) s.ui.tools_gesture = begin_gesture(s);
+  apply(s, SetPosingTools{t}, dragging ? s.ui.tools_gesture : 0);
+}
+
+/// Posing: the pivot, the 3D cursor, typed moves, symmetry and the soft selection's falloff.
+void draw_posing_tools(AppState& s) {
+  PosingTools t = s.document.tools;
+  ImGui::TextDisabled("Posing");
+  int gizmo = static_cast<int>(s.ui.gizmo);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::Combo("##gizmo", &gizmo, "Gizmo: off\0Gizmo: move (G)\0Gizmo: rotate (G)\0Gizmo: scale (G)\0"))
+    s.ui.gizmo = static_cast<GizmoKind>(gizmo);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("On the selection, at the pivot: drag an axis, a plane square, a ring or the centre");
+  int pivot = static_cast<int>(t.pivot);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::Combo("##pivot", &pivot, "Pivot: selection centre\0Pivot: picked point\0Pivot: 3D cursor\0")) {
+    t.pivot = static_cast<PosingTools::Pivot>(pivot);
+    set_tools(s, t, false);
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Rotations and scalings of the selection turn about this point");
+  const bool picking = s.ui.place_next == UiState::Place::Pivot, placing = s.ui.place_next == UiState::Place::Cursor;
+  if (ImGui::Button(picking ? "Click a point..." : "Pick pivot"))
+    s.ui.place_next = picking ? UiState::Place::Nothing : UiState::Place::Pivot;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("The next click on the character or a handle is the pivot (Esc cancels)");
+  ImGui::SameLine();
+  if (ImGui::Button(placing ? "Click a point...##c" : "Place cursor"))
+    s.ui.place_next = placing ? UiState::Place::Nothing : UiState::Place::Cursor;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The next click on the character or a handle places the 3D cursor");
+  double cursor[3] = {t.cursor[0], t.cursor[1], t.cursor[2]};
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::InputScalarN("##cursor", ImGuiDataType_Double, cursor, 3, nullptr, nullptr, "%.4g",
+                          ImGuiInputTextFlags_EnterReturnsTrue)) {
+    t.cursor = Eigen::RowVector3d(cursor[0], cursor[1], cursor[2]);
+    set_tools(s, t, false);
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The 3D cursor (x y z)");
+
+  // Typed edits of the selection (about the pivot).
+  static double move[3] = {0.0, 0.0, 0.0};
+  static double angle = 15.0, factor = 1.1;
+  static int axis = 1;
+  const bool none = selected_handles(s).empty();
+  ImGui::BeginDisabled(none);
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
+  ImGui::InputScalarN("##move", ImGuiDataType_Double, move, 3, nullptr, nullptr, "%.3g");
+  ImGui::SameLine();
+  if (ImGui::Button("Move")) apply(s, TranslateSelection{Eigen::RowVector3d(move[0], move[1], move[2])});
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.35f);
+  ImGui::InputDouble("##angle", &angle, 0.0, 0.0, "%.3g deg");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.45f);
+  ImGui::Combo("##axis", &axis, "about X\0about Y\0about Z\0");
+  ImGui::SameLine();
+  if (ImGui::Button("Rotate"))
+    apply(s, RotateSelection{Eigen::Vector3d::Unit(axis), angle * 3.14159265358979323846 / 180.0});
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
+  ImGui::InputDouble("##factor", &factor, 0.0, 0.0, "x %.3g");
+  ImGui::SameLine();
+  if (ImGui::Button("Scale") && factor > 0.0) {
+    ScaleSelection cmd;
+    cmd.factor = factor;
+    apply(s, cmd);
+  }
+  ImGui::EndDisabled();
+
+  // Symmetry.
+  std::string problem;
+  const bool symmetric_cage = !mirror_partners_for(s, &problem).empty();
+  bool mirror = t.symmetry;
+  if (ImGui::Checkbox("Mirror edits", &mirror)) {
+    if (mirror && !symmetric_cage) {
+      report(s, MessageLevel::Warning, problem + " (Detect plane finds the character's)");
+    } else {
+      t.symmetry = mirror;
+      set_tools(s, t, false);
+    }
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Each handle's mirror partner takes the mirrored edit (plane %s)", plane_text(t.plane).c_str());
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Detect plane")) detect_symmetry(s);
+  ImGui::TextDisabled("plane %s%s", plane_text(t.plane).c_str(), symmetric_cage ? "" : " (cage not symmetric)");
+  if (!symmetric_cage && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", problem.c_str());
+  ImGui::BeginDisabled(!symmetric_cage);
+  if (ImGui::Button("Mirror pose", ImVec2(-1, 0)) && !apply(s, MirrorPose{}))
+    report(s, MessageLevel::Info, s.ui.cage_locked ? "the cage is locked" : "the pose is its own mirror image");
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Swap the pose's left and right about the plane");
+
+  // Soft selection.
+  const double diag = std::max(s.scene.cage_diagonal, 1e-12);
+  float percent = static_cast<float>(100.0 * t.falloff / diag);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::SliderFloat("##falloff", &percent, 0.0f, 50.0f, percent > 0.0f ? "falloff %.1f%% diag" : "falloff off")) {
+    t.falloff = std::max(0.0, static_cast<double>(percent)) * diag / 100.0;
+    set_tools(s, t, true);
+  }
+  if (ImGui::IsItemDeactivated()) s.ui.tools_gesture = 0;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Soft selection: handles this near the selection follow its edits, less with distance");
+}
+
 }  // namespace
 
 void draw_tools_panel(AppState& s) {
@@ -60,6 +167,8 @@ void draw_tools_panel(AppState& s) {
   ImGui::Checkbox("Lock cage", &s.ui.cage_locked);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("While locked, nothing moves the cage");
   draw_pin_tools(s);
+  ImGui::Separator();
+  draw_posing_tools(s);
 
   ImGui::Separator();
   ImGui::BeginDisabled(!can_undo(s));

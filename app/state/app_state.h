@@ -27,6 +27,7 @@
 #include "cagelab/coord_types.h"
 #include "cagelab/mesh.h"
 #include "cagelab/pose_pin.h"
+#include "cagelab/symmetry.h"
 #include "render/camera.h"
 #include "render/front_face.h"
 #include "render/render_options.h"
@@ -37,6 +38,18 @@ class PosedCharacter;
 }  // namespace cagelab
 
 namespace cagelab::app {
+
+/// How the selection's edits are made (Tools > Posing); part of the document, so undo and the session
+/// file keep it.
+struct PosingTools {
+  enum class Pivot { Selection, Point, Cursor };
+  Pivot pivot = Pivot::Selection;                          ///< rotations and scalings turn about this
+  Eigen::RowVector3d point = Eigen::RowVector3d::Zero();   ///< a picked point (Pivot::Point)
+  Eigen::RowVector3d cursor = Eigen::RowVector3d::Zero();  ///< the 3D cursor (Pivot::Cursor)
+  bool symmetry = false;  ///< edits of the selection are mirrored about `plane` to the partners
+  MirrorPlane plane;      ///< x = 0 until detected or set
+  double falloff = 0.0;   ///< soft selection radius in world units (0: off)
+};
 
 /// Undoable state. Meshes are shared and immutable, so a snapshot costs the cage pose only.
 struct Document {
@@ -53,6 +66,7 @@ struct Document {
   /// drag solves the cage pose that brings the pinned vertices to their targets; every other pose edit
   /// moves the targets with the character.
   std::vector<PosePin> pins;
+  PosingTools tools;
 };
 
 /// A computed (or loaded) binding, valid for exactly this character and rest cage.
@@ -80,7 +94,13 @@ struct Scene {
   render::FrontFace character_front = render::FrontFace::None;  ///< of document.character, for the canvases
   std::weak_ptr<const Mesh> character_front_of;                 ///< the character character_front is for
   long vertices_outside = -1;  ///< character vertices outside the rest cage (-1: not checked)
-  double cage_diagonal = 0.0;  ///< bounding-box diagonal of the rest cage
+  /// The rest cage's mirror partners about document.tools.plane (empty, with the reason in
+  /// mirror_problem, when the cage is not symmetric about it); see mirror_partners_for().
+  std::vector<int> mirror_partner;
+  std::string mirror_problem;
+  std::weak_ptr<const Mesh> mirror_of;  ///< the cage they were found for
+  MirrorPlane mirror_plane;             ///< and the plane
+  double cage_diagonal = 0.0;           ///< bounding-box diagonal of the rest cage
 };
 
 /// Counters the canvas compares to know what to upload.
@@ -103,6 +123,8 @@ struct ViewState {
 };
 
 enum class Mode { Camera, Select, Deselect, Deform, Pin };
+/// The transform gizmo drawn on the selection (gizmo.h).
+enum class GizmoKind { Off, Move, Rotate, Scale };
 const char* mode_name(Mode m);  ///< "Camera", "Select", ...
 
 enum class MessageLevel { Info, Warning, Error };
@@ -168,7 +190,10 @@ struct CanvasDrag {
   bool moved = false;         ///< beyond the click threshold
   std::uint64_t gesture = 0;  ///< undo merge id of a deformation drag
   int pin = -1;               ///< Pin mode: the pin being dragged (-1: none, the drag orbits)
-  bool pin_added = false;     ///< Pin mode: the press added that pin
+  bool placing = false;       ///< the press placed the pivot or the 3D cursor (UiState::place_next)
+  int gizmo_part = 0;         ///< the gizmo handle the press grabbed (GizmoPart::Kind; 0: none)
+  int gizmo_axis = -1;
+  bool pin_added = false;  ///< Pin mode: the press added that pin
 };
 
 struct PinSolverCache;  // character_pins.cpp: the set-up solver of the current pins, locks and binding
@@ -217,6 +242,10 @@ struct UiState {
   CanvasDrag drag;
   std::uint64_t next_gesture = 1;
   PinSettings pins;
+  GizmoKind gizmo = GizmoKind::Move;  ///< G cycles Move, Rotate, Scale, Off
+  /// The next left click on the character or the cage places the pivot point or the 3D cursor.
+  enum class Place { Nothing, Pivot, Cursor } place_next = Place::Nothing;
+  std::uint64_t tools_gesture = 0;    ///< a Posing slider being dragged: its edits are one undo step
   std::vector<KeyPress> key_presses;  ///< since the last frame, in order (the viewer's key callback)
   bool mouse_in_canvas = false;
   double mouse_x = 0, mouse_y = 0;  ///< framebuffer pixels, canvas top-left origin

@@ -22,18 +22,22 @@ namespace cagelab::app {
 
 // ---- Document commands ----
 
+// Edits of the selection follow document.tools: rotations and scalings turn about its pivot; with a
+// falloff radius, unselected handles nearby follow with a smooth falloff; with symmetry on, each
+// handle's mirror partner takes the mirrored edit (when the cage is symmetric about the plane).
+
 /// Moves the selected handles by d (world units).
 struct TranslateSelection {
   Eigen::RowVector3d d = Eigen::RowVector3d::Zero();
 };
-/// Rotates the selected handles by `angle` radians about `axis` (need not be unit) through their
-/// barycentre.
+/// Rotates the selected handles by `angle` radians about `axis` (need not be unit) through the pivot
+/// (their barycentre by default).
 struct RotateSelection {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
   double angle = 0.0;
 };
-/// Scales the selected handles about their centroid by `factor`: uniformly when `axis` is zero,
-/// otherwise only along `axis`.
+/// Scales the selected handles about the pivot (their centroid by default) by `factor`: uniformly
+/// when `axis` is zero, otherwise only along `axis`.
 struct ScaleSelection {
   double factor = 1.0;
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();
@@ -53,10 +57,12 @@ struct ResetPose {};
 struct SetCoords {
   CoordKind kind = CoordKind::MeanValue;
 };
-/// A new character (keeps the cage and its pose).
+/// A new character (keeps the cage and its pose, unless `without_cage`: a character imported alone,
+/// whose old cage would not fit it, closes the cage and its keyframes too).
 struct ReplaceCharacter {
   std::shared_ptr<const Mesh> mesh;
   std::string path;
+  bool without_cage = false;
 };
 /// A new cage: its pose starts at rest and the selection is cleared.
 struct ReplaceCage {
@@ -88,6 +94,13 @@ struct PoseByPins {
   std::vector<PosePin> pins;
   Eigen::MatrixXd pose;
 };
+/// Replaces the posing tools' settings (pivot, 3D cursor, symmetry plane, falloff).
+struct SetPosingTools {
+  PosingTools tools;
+};
+/// The pose mirrored left ↔ right about the symmetry plane (each handle takes its partner's mirrored
+/// position). Refused when the cage is not symmetric about the plane.
+struct MirrorPose {};
 /// A whole document at once (an opened session: meshes, paths, pose and coordinates in one undo step),
 /// or an empty one (File > New). The pose must match the cage.
 struct ReplaceDocument {
@@ -96,7 +109,7 @@ struct ReplaceDocument {
 
 using Command = std::variant<TranslateSelection, RotateSelection, ScaleSelection, SetHandlePositions, SetCagePose,
                              ResetPose, SetCoords, ReplaceCharacter, ReplaceCage, ReplaceScene, FlipCageOrientation,
-                             SetAnimation, SetPins, PoseByPins, ReplaceDocument>;
+                             SetAnimation, SetPins, PoseByPins, SetPosingTools, MirrorPose, ReplaceDocument>;
 
 /// Applies a document change. Consecutive applies with the same non-zero `gesture` (one mouse drag)
 /// make one undo step. Returns false, changing nothing, when the command cannot apply: pose edits
@@ -127,6 +140,20 @@ std::vector<int> selected_handles(const AppState& s);
 Eigen::RowVector3d selection_centroid(const AppState& s);
 /// The rows p of P mapped by p -> c + M (p - c), c their mean.
 Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::Matrix3d& M);
+
+// ---- Posing tools (posing_tools.cpp) ----
+
+/// Where rotations and scalings of the selection turn: the selection's centroid, the picked point or
+/// the 3D cursor (document.tools.pivot).
+Eigen::RowVector3d pivot_point(const AppState& s);
+/// The rest cage's mirror partners about document.tools.plane, found once per cage and plane; empty
+/// when the cage is not symmetric about it (`problem` then says which vertex has no partner).
+const std::vector<int>& mirror_partners_for(AppState& s, std::string* problem = nullptr);
+/// Detects the character's mirror plane and checks the cage against it; on success sets it (one undo
+/// step, symmetry on) and returns true; otherwise reports why (not symmetric, or the cage is not).
+bool detect_symmetry(AppState& s);
+/// Per handle, how much of an edit of the selection it takes: 1 selected, the falloff near it, 0 beyond.
+Eigen::VectorXd edit_weights(const AppState& s);
 
 // ---- Pins on the character (character_pins.cpp): posing by the character ----
 

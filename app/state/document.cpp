@@ -6,6 +6,7 @@
 #include "app/state/animation_state.h"
 #include "app/state/commands.h"
 #include "cagelab/binding.h"
+#include "cagelab/pose_edit.h"
 
 namespace cagelab::app {
 
@@ -67,12 +68,6 @@ void reanchor_pins(AppState& s) {
     if (p.vertex < V.rows()) p.target = V.row(p.vertex);
 }
 
-Eigen::MatrixXd selected_positions(const AppState& s, const std::vector<int>& sel) {
-  Eigen::MatrixXd P(static_cast<long>(sel.size()), 3);
-  for (size_t i = 0; i < sel.size(); ++i) P.row(static_cast<long>(i)) = s.document.cage_pose.row(sel[i]);
-  return P;
-}
-
 }  // namespace
 
 Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::Matrix3d& M) {
@@ -82,14 +77,26 @@ Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::
 
 namespace {
 
-/// Maps the selected handles' positions by p -> centre + M (p - centre).
-bool transform_selection(AppState& s, const Eigen::Matrix3d& M, Change& ch) {
-  if (!pose_editable(s)) return false;
-  const std::vector<int> sel = selected_handles(s);
-  if (sel.empty()) return false;
-  const Eigen::MatrixXd P = transform_about_centroid(selected_positions(s, sel), M);
+/// Applies `map` to the selection as the posing tools say: the falloff's share to the handles near
+/// it, and with symmetry on (and a symmetric cage) the mirrored map to the partners.
+bool edit_selection(AppState& s, const PoseMap& map, Change& ch) {
+  if (!pose_editable(s) || selected_handles(s).empty()) return false;
+  const Eigen::VectorXd w = edit_weights(s);
+  const Eigen::MatrixXd& P0 = s.document.cage_pose;
+  Eigen::MatrixXd P;
+  const std::vector<int>& partner = s.document.tools.symmetry ? mirror_partners_for(s) : std::vector<int>{};
+  if (!partner.empty())
+    P = apply_mirrored(P0, w, map, s.document.tools.plane, partner);
+  else
+    P = apply_weighted(P0, w, map);
   if (!P.allFinite()) return false;
-  move_pose(s, sel, P, ch);
+  std::vector<int> moved;
+  for (long i = 0; i < P.rows(); ++i)
+    if (P.row(i) != P0.row(i)) moved.push_back(static_cast<int>(i));
+  if (moved.empty()) return false;
+  Eigen::MatrixXd rows(static_cast<long>(moved.size()), 3);
+  for (size_t k = 0; k < moved.size(); ++k) rows.row(static_cast<long>(k)) = P.row(moved[k]);
+  move_pose(s, moved, rows, ch);
   return true;
 }
 
@@ -98,18 +105,13 @@ struct Executor {
   Change& ch;
 
   bool operator()(const TranslateSelection& c) {
-    if (!pose_editable(s) || !c.d.allFinite()) return false;
-    const std::vector<int> sel = selected_handles(s);
-    if (sel.empty()) return false;
-    Eigen::MatrixXd P = selected_positions(s, sel);
-    P.rowwise() += c.d;
-    move_pose(s, sel, P, ch);
-    return true;
+    if (!c.d.allFinite()) return false;
+    return edit_selection(s, PoseMap::translation(c.d), ch);
   }
   bool operator()(const RotateSelection& c) {
     if (!std::isfinite(c.angle) || !c.axis.allFinite() || c.axis.norm() == 0.0) return false;
     const Eigen::Matrix3d R = Eigen::AngleAxisd(c.angle, c.axis.normalized()).toRotationMatrix();
-    return transform_selection(s, R, ch);
+    return edit_selection(s, PoseMap::about(R, pivot_point(s)), ch);
   }
   bool operator()(const ScaleSelection& c) {
     if (!std::isfinite(c.factor) || c.factor <= 0.0 || !c.axis.allFinite()) return false;
@@ -118,7 +120,7 @@ struct Executor {
       const Eigen::Vector3d a = c.axis.normalized();
       M = Eigen::Matrix3d::Identity() + (c.factor - 1.0) * a * a.transpose();
     }
-    return transform_selection(s, M, ch);
+    return edit_selection(s, PoseMap::about(M, pivot_point(s)), ch);
   }
   bool operator()(const SetHandlePositions& c) {
     if (!pose_editable(s) || c.handles.empty()) return false;
@@ -160,6 +162,13 @@ struct Executor {
     s.document.character = c.mesh;
     s.document.character_path = c.path;
     s.document.pins.clear();  // they name the old character's vertices
+    if (c.without_cage) {
+      s.document.cage.reset();
+      s.document.cage_path.clear();
+      s.document.cage_pose.resize(0, 3);
+      s.document.track = std::make_shared<const KeyframeTrack>();
+      ch.cage = ch.animation = true;
+    }
     ch.character = true;
     return true;
   }
@@ -206,6 +215,21 @@ struct Executor {
     ch.cage = true;
     ch.reanchor_pins = true;
     return true;
+  }
+  bool operator()(const SetPosingTools& c) {
+    const PosingTools& t = c.tools;
+    if (!t.point.allFinite() || !t.cursor.allFinite() || !std::isfinite(t.falloff) || t.falloff < 0.0 ||
+        !t.plane.normal.allFinite() || !std::isfinite(t.plane.offset) || t.plane.normal.norm() < 1e-12)
+      return false;
+    s.document.tools = t;
+    s.document.tools.plane.normal.normalize();
+    return true;
+  }
+  bool operator()(const MirrorPose&) {
+    if (!pose_editable(s)) return false;
+    const std::vector<int>& partner = mirror_partners_for(s);
+    if (partner.empty()) return false;
+    return (*this)(SetCagePose{mirror_pose(s.document.cage_pose, s.document.tools.plane, partner)});
   }
   bool operator()(const SetPins& c) {
     if (!s.has_character() || !pins_valid(c.pins, s.document.character)) return false;

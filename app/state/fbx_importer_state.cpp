@@ -66,6 +66,13 @@ bool poll_scene_read(AppState& s) {
   f.pick_problem = pick.ok ? "" : pick.message;
   f.character = ch;
   f.cage = cg;
+  if (!pick.ok && f.scene->meshes.size() == 1) {
+    // One mesh (a single-mesh GLB, a Mixamo FBX): it is the character; a cage is made next.
+    f.character = 0;
+    f.cage = -1;
+    import_picked_character(s);
+    return true;
+  }
   if (!pick.ok) {
     // Suggest what the name rules can still tell: the largest mesh as the character.
     for (size_t i = 0; i < f.scene->meshes.size(); ++i)
@@ -127,6 +134,29 @@ bool import_picked_meshes(AppState& s) {
   auto cage = std::make_shared<const Mesh>(scene.geometry[static_cast<size_t>(f.cage)]);
   return open_character_and_cage(s, std::move(character), scene_entry_path(scene, f.character, "Character"),
                                  std::move(cage), scene_entry_path(scene, f.cage, "Cage"), scene.path);
+}
+
+bool import_picked_character(AppState& s) {
+  FbxImporterState& f = s.ui.fbx;
+  if (!f.scene || !valid_entry(f, f.character)) {
+    report_error(s, (f.scene ? f.scene->path + ": " : std::string()) + "cannot import: pick the character");
+    return false;
+  }
+  const SceneFile& scene = *f.scene;
+  auto character = std::make_shared<const Mesh>(scene.geometry[static_cast<size_t>(f.character)]);
+  const std::string path = scene_entry_path(scene, f.character, "Character");
+  const std::string name = std::filesystem::path(scene.path).filename().string();
+  if (!apply(s, ReplaceCharacter{character, path, true})) {
+    report_error(s, name + ": the mesh is empty");
+    return false;
+  }
+  add_recent_file(s, scene.path);
+  s.ui.cage_gen.open = true;  // the next step: Generate cage
+  s.ui.show_left_column = true;
+  report(s, MessageLevel::Info,
+         name + ": imported " + std::to_string(character->vertex_count()) +
+             " vertices as the character alone; Generate cage (Cage panel) makes its cage");
+  return true;
 }
 
 }  // namespace cagelab::app

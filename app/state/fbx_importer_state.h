@@ -9,6 +9,7 @@
 //                                       // the names decide, imports at once
 //   s.ui.fbx.character = 2; s.ui.fbx.cage = 0;
 //   import_picked_meshes(s);            // one undo step (ReplaceScene), marks the document dirty
+//   import_picked_character(s);         // a scene with one mesh: the character alone
 #include <chrono>
 #include <future>
 #include <memory>
@@ -60,6 +61,9 @@ bool can_import_picks(const FbxImporterState& f, std::string* why = nullptr);
 /// character and a cage file together). False, changing nothing, with a message when the picks are
 /// missing, out of range or the same mesh.
 bool import_picked_meshes(AppState& s);
+/// Loads the picked character alone (a scene without a cage, e.g. a single-mesh GLB): the document's
+/// old cage is closed, and the Cage panel's Generate cage section opens to make one. One undo step.
+bool import_picked_character(AppState& s);
 /// The document path of a scene entry: "walk.fbx#Character" (or "#Cage") when `entry` is the mesh
 /// the name rules pick for `role`, else "walk.fbx#N" with N its index, as sessions store picks.
 std::string scene_entry_path(const SceneFile& scene, long entry, const char* role);

@@ -48,7 +48,7 @@ std::string mode_hint(const AppState& s, Mode m) {
         h = "Deform: select handles first (hold Shift and click or drag)";
       else
         h = "Deform: right drag moves the selection, left drag rotates it, wheel scales it; hold X / Y / Z for one "
-            "axis";
+            "axis; or drag the gizmo's arrows, rings and boxes (G)";
       if (s.document.coords == CoordKind::None && !s.ui.cage_locked) h += " (No coords: editing the cage)";
       break;
     case Mode::Pin:

@@ -72,6 +72,12 @@ Status session_from_state(const AppState& s, SessionData& out) {
   d.coord_params = s.ui.coord_params;
   d.cage_pose = doc.cage_pose;
   d.pins = doc.pins;
+  d.pivot = static_cast<int>(doc.tools.pivot);
+  d.pivot_point = doc.tools.point;
+  d.cursor = doc.tools.cursor;
+  d.symmetry = doc.tools.symmetry;
+  d.plane = doc.tools.plane;
+  d.falloff = doc.tools.falloff;
   const KeyframeTrack& track = animation_track(s);
   d.interpolation = track.interpolation();
   if (track.cage_vertex_count() == s.cage_vertex_count()) d.keyframes = track.keyframes();
@@ -132,6 +138,12 @@ Status apply_session(AppState& s, const SessionData& d, const std::string& name)
                            std::to_string(character->vertex_count()) + " vertices");
   doc.cage_pose = d.cage_pose;
   doc.pins = d.pins;
+  doc.tools.pivot = static_cast<PosingTools::Pivot>(std::clamp(d.pivot, 0, 2));
+  doc.tools.point = d.pivot_point;
+  doc.tools.cursor = d.cursor;
+  doc.tools.symmetry = d.symmetry;
+  doc.tools.plane = d.plane;
+  doc.tools.falloff = d.falloff;
   doc.coords = d.coords;
   doc.track = std::make_shared<const KeyframeTrack>(std::move(track));
 

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "app/state/commands.h"
+#include "app/state/gizmo.h"
 #include "app/panels/panels.h"
 #include "app/viewer/picking.h"
 #include "app/state/session.h"
@@ -47,6 +48,33 @@ Eigen::RowVector3d drag_offset(const AppState& s, const Eigen::RowVector3d& p, d
   else if (axis == 2)
     d = to_eigen(cam.forward()) * (-dy * px);
   return d.transpose();
+}
+
+/// The click of Tools > Pick pivot / Place cursor: the handle under the mouse, else the character
+/// vertex under it.
+void place_pivot_or_cursor(AppState& s, double mx, double my) {
+  const UiState::Place what = s.ui.place_next;
+  s.ui.place_next = UiState::Place::Nothing;
+  Eigen::RowVector3d p;
+  const int h = pick_handle(s, mx, my);
+  const int v = h < 0 ? probe_vertex(s, mx, my) : -1;
+  if (h >= 0)
+    p = s.document.cage_pose.row(h);
+  else if (v >= 0)
+    p = character_vertices(s).row(v);
+  else {
+    report(s, MessageLevel::Info, "nothing there: click on the character or a handle");
+    return;
+  }
+  PosingTools t = s.document.tools;
+  if (what == UiState::Place::Pivot) {
+    t.point = p;
+    t.pivot = PosingTools::Pivot::Point;
+  } else {
+    t.cursor = p;
+    t.pivot = PosingTools::Pivot::Cursor;
+  }
+  apply(s, SetPosingTools{t});
 }
 
 }  // namespace
@@ -133,11 +161,16 @@ void handle_shortcuts(AppState& s, bool document_undo) {
       if (k.key == GLFW_KEY_D) s.ui.mode = Mode::Deform;
       if (k.key == GLFW_KEY_H) s.ui.mode = Mode::Pin;
     }
+    if (k.key == GLFW_KEY_G && !shift)  // the gizmo: Move, Rotate, Scale, Off
+      s.ui.gizmo = static_cast<GizmoKind>((static_cast<int>(s.ui.gizmo) + 1) % 4);
     if (k.key == GLFW_KEY_F) frame_all(s);
     if (k.key == GLFW_KEY_P) s.ui.snapshot_requested = true;
     if (k.key == GLFW_KEY_W) s.view.render.wireframe = !s.view.render.wireframe;
     if (k.key == GLFW_KEY_V) s.view.render.show_weights = !s.view.render.show_weights;
-    if (k.key == GLFW_KEY_ESCAPE) deselect_all(s);
+    if (k.key == GLFW_KEY_ESCAPE && s.ui.place_next != UiState::Place::Nothing)
+      s.ui.place_next = UiState::Place::Nothing;  // Esc cancels a pick first
+    else if (k.key == GLFW_KEY_ESCAPE)
+      deselect_all(s);
     if (k.key == GLFW_KEY_F1) s.ui.show_help = !s.ui.show_help;
   }
 }
@@ -166,6 +199,21 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
       d.start_x = d.last_x = mx;
       d.start_y = d.last_y = my;
       if (mode == Mode::Deform) d.gesture = begin_gesture(s);
+      // The gizmo takes presses in Camera and Deform mode (selecting and pinning click through it).
+      if (b == 0 && (mode == Mode::Camera || mode == Mode::Deform) && s.ui.place_next == UiState::Place::Nothing) {
+        const GizmoPart part = pick_gizmo(gizmo_layout(s), mx, my, s.ui.pixel_scale);
+        if (part.kind != GizmoPart::None) {
+          d.gizmo_part = part.kind;
+          d.gizmo_axis = part.axis;
+          d.gesture = begin_gesture(s);
+          break;
+        }
+      }
+      if (s.ui.place_next != UiState::Place::Nothing && b == 0) {
+        place_pivot_or_cursor(s, mx, my);
+        d.placing = true;
+        break;
+      }
       if (mode == Mode::Pin && b == 0) {
         // Grab a pin, or pin the character point under the mouse and grab that (one undo step with the drag).
         d.gesture = begin_gesture(s);
@@ -197,7 +245,12 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
   if (!d.moved && std::hypot(mx - d.start_x, my - d.start_y) > click_slop) d.moved = true;
   const bool selecting = (d.mode == Mode::Select || d.mode == Mode::Deselect) && d.button == 0;
   if (dx != 0.0 || dy != 0.0) {
-    if (d.button == 2 || (d.mode != Mode::Deform && d.button == 1)) {
+    if (d.placing) {
+      // The press placed the pivot or the cursor: the rest of the drag does nothing.
+    } else if (d.gizmo_part != GizmoPart::None && d.button == 0) {
+      const GizmoPart part{static_cast<GizmoPart::Kind>(d.gizmo_part), d.gizmo_axis};
+      gizmo_drag(s, gizmo_layout(s), part, d.last_x, d.last_y, mx, my, d.gesture);
+    } else if (d.button == 2 || (d.mode != Mode::Deform && d.button == 1)) {
       s.view.camera.pan(dx, dy, s.ui.canvas_height);
     } else if ((d.mode == Mode::Camera || (d.mode == Mode::Pin && d.pin < 0)) && d.button == 0) {
       s.view.camera.orbit(dx, dy, s.ui.canvas_height);
@@ -215,6 +268,7 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
   if (!ImGui::IsMouseDown(d.button)) {
     if (selecting && !select_document) {
       if (d.moved) finished = SelectionRectangle{d.start_x, d.start_y, mx, my, d.mode == Mode::Select};
+    } else if (d.placing || d.gizmo_part != GizmoPart::None) {
     } else if (d.mode == Mode::Pin) {
       const bool dragged = mx != d.start_x || my != d.start_y;
       if (d.button == 0 && d.pin >= 0 && dragged) pin_drag(s, d.pin, 0.0, 0.0, -1, true, d.gesture);

@@ -8,7 +8,9 @@
 #include "app/app_test_util.h"
 #include "app/state/commands.h"
 #include "app/state/fbx_importer_state.h"
+#include "app/io/gltf_export.h"
 #include "app/io/scene_import.h"
+#include "app/state/cage_gen_state.h"
 
 using namespace cagelab;
 using namespace cagelab::app;
@@ -201,4 +203,33 @@ TEST_CASE("a dropped scene file goes to the FBX importer", "[app][io]") {
   wait_scene_read(s);
   require_same_vertices(*s.document.character, fx.character);
   require_same_vertices(*s.document.cage, fx.cage);
+}
+
+TEST_CASE("a single-mesh GLB imports as the character alone, and Generate cage makes its cage", "[app][io]") {
+  Fixture fx;
+  AppState& s = fx.s;
+  // A GLB holding the character alone (the glTF exporter without the cage).
+  KeyframeTrack track(fx.cage.vertex_count());
+  REQUIRE(track.add(0.0, fx.cage.V).ok);
+  const std::string path = fx.dir + "/fox.glb";
+  REQUIRE(export_animation_gltf(fx.character, *cagelab_test::default_scene().mvc, track, GltfExportOptions{}, path).ok);
+  REQUIRE(read_scene_for_import(s, path));
+  REQUIRE(s.has_character());
+  CHECK_FALSE(s.has_cage());  // the bundled cage does not stay around a different character
+  CHECK(s.document.character->vertex_count() == fx.character.vertex_count());
+  CHECK(s.document.character_path.find("fox.glb") != std::string::npos);
+  CHECK(s.ui.cage_gen.open);  // Generate cage is offered
+  CHECK(s.ui.messages.empty());
+  // Undo brings the bundled scene back in one step.
+  REQUIRE(undo(s));
+  CHECK(s.has_cage());
+  REQUIRE(redo(s));
+  CHECK_FALSE(s.has_cage());
+  // Generate cage: a cage around it, then bound.
+  s.ui.cage_gen.vertices = 60;
+  REQUIRE(start_generate_cage(s));
+  wait_for_generate_cage(s);
+  REQUIRE(s.has_cage());
+  CHECK(s.cage_vertex_count() >= 45);
+  CHECK(s.cage_vertex_count() <= 75);
 }
