@@ -58,6 +58,7 @@ GizmoLayout gizmo_layout(const AppState& s) {
     const Eigen::RowVector3d e = Eigen::RowVector3d::Unit(a);
     g.tip[a] = to_screen(s, g.origin + g.world_length * e);
     g.axis_usable[a] = (g.tip[a] - g.centre).norm() > 0.15 * g.radius_pixels;
+    g.facing[a] = std::abs(camera_vector(s.view.camera.forward())[a]);
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     const Eigen::RowVector3d eb = Eigen::RowVector3d::Unit(b), ec = Eigen::RowVector3d::Unit(c);
     const double lo = 0.25 * g.world_length, hi = 0.45 * g.world_length;
@@ -85,8 +86,10 @@ GizmoPart pick_gizmo(const GizmoLayout& g, double x, double y, double pixel_scal
   consider(GizmoPart::Centre, -1, std::max(0.0, (p - g.centre).norm() - 4.0 * pixel_scale));
   for (int a = 0; a < 3; ++a) {
     if (g.kind == GizmoKind::Rotate) {
+      // Where rings cross, the one seen most face-on wins (an edge-on ring turns the selection in depth).
+      const double edge_on = 3.0 * pixel_scale * (1.0 - g.facing[a]);
       for (size_t k = 0; k + 1 < g.ring[a].size(); ++k)
-        consider(GizmoPart::Ring, a, distance_to_segment(p, g.ring[a][k], g.ring[a][k + 1]));
+        consider(GizmoPart::Ring, a, distance_to_segment(p, g.ring[a][k], g.ring[a][k + 1]) + edge_on);
       continue;
     }
     if (g.axis_usable[a])

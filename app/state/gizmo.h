@@ -30,6 +30,7 @@ struct GizmoLayout {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   std::array<Eigen::Vector2d, 3> tip{};                   ///< end of each axis handle
   std::array<bool, 3> axis_usable{};                      ///< false for an axis seen end-on
+  std::array<double, 3> facing{};                         ///< |axis · view direction|: 1 for a ring seen face-on
   std::array<std::array<Eigen::Vector2d, 4>, 3> plane{};  ///< Move: the square of the plane normal to each axis
   std::array<std::vector<Eigen::Vector2d>, 3> ring;       ///< Rotate: the circle about each axis
   double radius_pixels = 0.0;                             ///< length of an axis handle on screen (unprojected)

@@ -167,7 +167,7 @@ std::unique_ptr<Viewer> Viewer::create(const ViewerOptions& options, std::string
     loaded = open_session(s, options.session_path);
   } else if (!options.scene_path.empty()) {
     read_scene_for_import(s, options.scene_path);  // names that do not decide: picked in the FBX importer
-    loaded = s.has_character();
+    loaded = s.has_character() && s.has_cage();    // a scene of one mesh: the character alone, no binding
   } else if (!options.character_path.empty() && !options.cage_path.empty()) {
     loaded = load_scene(s, options.character_path, options.cage_path);
   } else if (!options.character_path.empty()) {  // a character alone: Generate cage… makes its cage
