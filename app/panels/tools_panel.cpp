@@ -118,7 +118,7 @@ void draw_posing_tools(AppState& s) {
   std::string problem;
   const bool symmetric_cage = !mirror_partners_for(s, &problem).empty();
   bool mirror = t.symmetry;
-  if (ImGui::Checkbox("Mirror edits", &mirror)) {
+  if (ImGui::Checkbox("Mirror", &mirror)) {
     if (mirror && !symmetric_cage) {
       report(s, MessageLevel::Warning, problem + " (Detect plane finds the character's)");
     } else {
@@ -132,6 +132,19 @@ void draw_posing_tools(AppState& s) {
   if (ImGui::SmallButton("Detect plane")) detect_symmetry(s);
   ImGui::TextDisabled("plane %s%s", plane_text(t.plane).c_str(), symmetric_cage ? "" : " (cage not symmetric)");
   if (!symmetric_cage && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", problem.c_str());
+  // The plane by hand: normal to an axis, through the 3D cursor.
+  ImGui::TextDisabled("set:");
+  for (int k = 0; k < 3; ++k) {
+    ImGui::SameLine();
+    const char* label[] = {"x##plane", "y##plane", "z##plane"};
+    if (ImGui::SmallButton(label[k])) {
+      t.plane = MirrorPlane{Eigen::Vector3d::Unit(k), t.cursor[k]};
+      set_tools(s, t, false);
+    }
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The mirror plane normal to %c, through the 3D cursor (%c = %.4g)", "xyz"[k], "xyz"[k],
+                        t.cursor[k]);
+  }
   ImGui::BeginDisabled(!symmetric_cage);
   if (ImGui::Button("Mirror pose", ImVec2(-1, 0)) && !apply(s, MirrorPose{}))
     report(s, MessageLevel::Info, s.ui.cage_locked ? "the cage is locked" : "the pose is its own mirror image");
