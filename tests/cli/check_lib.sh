@@ -1,8 +1,13 @@
 # Sourced by the command-line tests, after they set $tmp (a scratch folder).
 # check DESCRIPTION COMMAND...: runs COMMAND with its output in $tmp/last.out and $tmp/last.err (shown
 # when it fails), prints "ok: DESCRIPTION" or "FAILED: DESCRIPTION", and counts failures in $fails.
+# fail DESCRIPTION: counts a failure found by the test itself (prints "FAILED: DESCRIPTION").
 # finish MESSAGE: exits 1 when a check failed, else prints MESSAGE.
 fails=0
+fail() {
+  echo "FAILED: $*"
+  fails=$((fails + 1))
+}
 check() {
   local what="$1"
   shift

@@ -8,8 +8,7 @@ exe="$1"
 assets="$4"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAILED: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/check_lib.sh"
 
 scene=(--mesh "$assets/character.obj" --cage "$assets/cage.obj" --threads 2 --grid 16)
 pose="$tmp/pose.obj"
@@ -34,5 +33,4 @@ fi
 grep -q "inward" "$tmp/err" || { fail "no message about the inward cage"; cat "$tmp/err"; }
 [ -z "$(ls -A "$tmp/out")" ] || fail "a failed weights run left: $(ls -A "$tmp/out")"
 
-[ $fails -eq 0 ] || exit 1
-echo "all ok"
+finish "all ok"

@@ -8,8 +8,7 @@ exe="$1"
 data="$2"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAILED: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/check_lib.sh"
 
 scene=(--mesh "$data/compare/character.obj" --cage "$data/compare/cage.obj" --threads 2)
 # The truth: the cage moved by (0.25, -0.1, 0.4), and the character deformed by it.
@@ -60,5 +59,4 @@ mkdir -p "$tmp/out"
 grep -q "out of range" "$tmp/err" || { fail "--lock 8: message"; cat "$tmp/err"; }
 [ -z "$(ls -A "$tmp/out")" ] || fail "--lock 8: left $(ls -A "$tmp/out")"
 
-[ $fails -eq 0 ] || exit 1
-echo "all ok"
+finish "all ok"
