@@ -70,6 +70,18 @@ void draw_posing_markers(AppState& s, ImDrawList* dl, float to_ui) {
       dl->AddCircle(c, 5.0f, IM_COL32(10, 40, 10, 255), 0, 1.5f);
     }
   }
+  // Mirror on: the selection's partners, which take the mirrored edits, get a red ring.
+  if (t.symmetry && s.view.render.draw_handles) {
+    const std::vector<int>& partner = mirror_partners_for(s);
+    const std::vector<int> sel = selected_handles(s);
+    for (int i : sel) {
+      if (partner.empty() || static_cast<size_t>(i) >= partner.size()) break;
+      const int p = partner[static_cast<size_t>(i)];
+      if (p == i || (static_cast<size_t>(p) < s.ui.selected.size() && s.ui.selected[static_cast<size_t>(p)])) continue;
+      const ImVec2 c = screen(s.document.cage_pose.row(p), seen);
+      if (seen) dl->AddCircle(c, 8.0f, IM_COL32(255, 70, 60, 255), 0, 2.0f);
+    }
+  }
   if (t.falloff > 0.0 && s.view.render.draw_handles) {
     const Eigen::VectorXd w = edit_weights(s);
     const float r = 9.0f;
