@@ -9,23 +9,36 @@ namespace cagelab::app {
 
 namespace {
 
+/// Where the overlay draws: ImGui's screen units for a point in canvas pixels (framebuffer pixels from
+/// the corner of the canvas, or of the view under the mouse when split) or for a world point.
+struct OverlaySpace {
+  const AppState& s;
+  float to_ui;  ///< ImGui units per framebuffer pixel
+  ImVec2 pixel(double x, double y) const {
+    return ImVec2((static_cast<float>(s.ui.canvas_x) + static_cast<float>(x)) * to_ui,
+                  (static_cast<float>(s.ui.canvas_y) + static_cast<float>(y)) * to_ui);
+  }
+  ImVec2 pixel(const Eigen::Vector2d& p) const { return pixel(p.x(), p.y()); }
+  /// `visible` false behind the eye or beyond the far plane.
+  ImVec2 world(const Eigen::RowVector3d& p, bool& visible) const {
+    const Eigen::Vector3d q = project_to_canvas(s, p);
+    visible = q.z() >= 0.0 && q.z() <= 1.0;
+    return pixel(q.x(), q.y());
+  }
+};
+
 /// The pins on the character: a disc at each pinned vertex (the dragged one ringed), and where a
 /// target is away from its vertex (the solve cannot reach it) a line to a cross at the target.
 void draw_pins(const AppState& s, ImDrawList* dl, float to_ui) {
   if (s.document.pins.empty() || comparing(s)) return;
   const Eigen::MatrixXd P = pinned_vertex_positions(s);
-  const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
-  auto screen = [&](const Eigen::RowVector3d& p, bool& visible) {
-    const Eigen::Vector3d q = project_to_canvas(s, p);
-    visible = q.z() >= 0.0 && q.z() <= 1.0;
-    return ImVec2(o.x + static_cast<float>(q.x()) * to_ui, o.y + static_cast<float>(q.y()) * to_ui);
-  };
+  const OverlaySpace screen{s, to_ui};
   const float r = static_cast<float>(kPinRadiusPixels);
   const int dragged = s.ui.drag.active && s.ui.drag.mode == Mode::Pin ? s.ui.drag.pin : -1;
   for (long k = 0; k < P.rows(); ++k) {
     bool seen = false, target_seen = false;
-    const ImVec2 a = screen(P.row(k), seen);
-    const ImVec2 t = screen(s.document.pins[static_cast<size_t>(k)].target, target_seen);
+    const ImVec2 a = screen.world(P.row(k), seen);
+    const ImVec2 t = screen.world(s.document.pins[static_cast<size_t>(k)].target, target_seen);
     if (seen && target_seen && std::hypot(t.x - a.x, t.y - a.y) > 3.0f) {
       dl->AddLine(a, t, IM_COL32(255, 230, 80, 200), 1.5f);
       dl->AddLine(ImVec2(t.x - 4, t.y - 4), ImVec2(t.x + 4, t.y + 4), IM_COL32(255, 230, 80, 255), 2.0f);
@@ -43,16 +56,11 @@ void draw_pins(const AppState& s, ImDrawList* dl, float to_ui) {
 /// ring, as opaque as the share).
 void draw_posing_markers(AppState& s, ImDrawList* dl, float to_ui) {
   if (comparing(s) || !s.has_cage()) return;
-  const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
-  auto screen = [&](const Eigen::RowVector3d& p, bool& visible) {
-    const Eigen::Vector3d q = project_to_canvas(s, p);
-    visible = q.z() >= 0.0 && q.z() <= 1.0;
-    return ImVec2(o.x + static_cast<float>(q.x()) * to_ui, o.y + static_cast<float>(q.y()) * to_ui);
-  };
+  const OverlaySpace screen{s, to_ui};
   const PosingTools& t = s.document.tools;
   bool seen = false;
   if (t.pivot == PosingTools::Pivot::Cursor || s.ui.place_next == UiState::Place::Cursor) {
-    const ImVec2 c = screen(t.cursor, seen);
+    const ImVec2 c = screen.world(t.cursor, seen);
     if (seen) {
       dl->AddCircle(c, 9.0f, IM_COL32(255, 255, 255, 255), 0, 2.0f);
       dl->AddCircle(c, 7.0f, IM_COL32(230, 40, 40, 255), 0, 2.0f);
@@ -63,7 +71,7 @@ void draw_posing_markers(AppState& s, ImDrawList* dl, float to_ui) {
     }
   }
   if (t.pivot == PosingTools::Pivot::Point) {
-    const ImVec2 c = screen(t.point, seen);
+    const ImVec2 c = screen.world(t.point, seen);
     if (seen) {
       dl->AddLine(ImVec2(c.x - 8, c.y - 8), ImVec2(c.x + 8, c.y + 8), IM_COL32(80, 255, 120, 255), 2.5f);
       dl->AddLine(ImVec2(c.x - 8, c.y + 8), ImVec2(c.x + 8, c.y - 8), IM_COL32(80, 255, 120, 255), 2.5f);
@@ -78,7 +86,7 @@ void draw_posing_markers(AppState& s, ImDrawList* dl, float to_ui) {
       if (partner.empty() || static_cast<size_t>(i) >= partner.size()) break;
       const int p = partner[static_cast<size_t>(i)];
       if (p == i || (static_cast<size_t>(p) < s.ui.selected.size() && s.ui.selected[static_cast<size_t>(p)])) continue;
-      const ImVec2 c = screen(s.document.cage_pose.row(p), seen);
+      const ImVec2 c = screen.world(s.document.cage_pose.row(p), seen);
       if (seen) dl->AddCircle(c, 8.0f, IM_COL32(255, 70, 60, 255), 0, 2.0f);
     }
   }
@@ -87,7 +95,7 @@ void draw_posing_markers(AppState& s, ImDrawList* dl, float to_ui) {
     const float r = 9.0f;
     for (long i = 0; i < w.size(); ++i) {
       if (!(w[i] > 0.0 && w[i] < 1.0)) continue;
-      const ImVec2 c = screen(s.document.cage_pose.row(i), seen);
+      const ImVec2 c = screen.world(s.document.cage_pose.row(i), seen);
       if (seen) dl->AddCircle(c, r, IM_COL32(255, 140, 0, static_cast<int>(60 + 195 * w[i])), 0, 2.5f);
     }
   }
@@ -97,28 +105,25 @@ void draw_posing_markers(AppState& s, ImDrawList* dl, float to_ui) {
 void draw_gizmo(const AppState& s, ImDrawList* dl, float to_ui) {
   const GizmoLayout g = gizmo_layout(s);
   if (!g.visible) return;
-  const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
-  auto at = [&](const Eigen::Vector2d& p) {
-    return ImVec2(o.x + static_cast<float>(p.x()) * to_ui, o.y + static_cast<float>(p.y()) * to_ui);
-  };
+  const OverlaySpace screen{s, to_ui};
   const CanvasDrag& d = s.ui.drag;
   GizmoPart hot = d.active ? GizmoPart{static_cast<GizmoPart::Kind>(d.gizmo_part), d.gizmo_axis}
                            : pick_gizmo(g, s.ui.mouse_x, s.ui.mouse_y, s.ui.pixel_scale);
   if (!s.ui.mouse_in_canvas && !d.active) hot = GizmoPart{};
   const ImU32 axis_colour[3] = {IM_COL32(235, 60, 60, 255), IM_COL32(90, 220, 70, 255), IM_COL32(70, 130, 255, 255)};
   const ImU32 yellow = IM_COL32(255, 230, 60, 255);
-  const ImVec2 c = at(g.centre);
+  const ImVec2 c = screen.pixel(g.centre);
   for (int a = 0; a < 3; ++a) {
     const ImU32 col =
         hot == GizmoPart{GizmoPart::Axis, a} || hot == GizmoPart{GizmoPart::Ring, a} ? yellow : axis_colour[a];
     if (g.kind == GizmoKind::Rotate) {
       std::vector<ImVec2> pts;
-      for (const Eigen::Vector2d& p : g.ring[a]) pts.push_back(at(p));
+      for (const Eigen::Vector2d& p : g.ring[a]) pts.push_back(screen.pixel(p));
       dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 2.5f);
       continue;
     }
     if (!g.axis_usable[a]) continue;
-    const ImVec2 tip = at(g.tip[a]);
+    const ImVec2 tip = screen.pixel(g.tip[a]);
     dl->AddLine(ImVec2(c.x + 0.2f * (tip.x - c.x), c.y + 0.2f * (tip.y - c.y)), tip, col, 3.0f);
     const float dx = tip.x - c.x, dy = tip.y - c.y, len = std::max(1e-3f, std::hypot(dx, dy));
     const ImVec2 u(dx / len, dy / len), n(-u.y, u.x);
@@ -128,7 +133,7 @@ void draw_gizmo(const AppState& s, ImDrawList* dl, float to_ui) {
       const std::array<Eigen::Vector2d, 4>& q = g.plane[a];
       const ImU32 fill = hot == GizmoPart{GizmoPart::Plane, a} ? (yellow & 0x00ffffff) | 0xa0000000
                                                                : (axis_colour[a] & 0x00ffffff) | 0x60000000;
-      dl->AddQuadFilled(at(q[0]), at(q[1]), at(q[2]), at(q[3]), fill);
+      dl->AddQuadFilled(screen.pixel(q[0]), screen.pixel(q[1]), screen.pixel(q[2]), screen.pixel(q[3]), fill);
     } else {  // a box
       dl->AddRectFilled(ImVec2(tip.x - 5, tip.y - 5), ImVec2(tip.x + 5, tip.y + 5), col);
     }
@@ -194,9 +199,8 @@ void draw_canvas_overlay(AppState& s, ImVec2 lo, ImVec2 hi, Mode effective) {
   const CanvasDrag& d = s.ui.drag;
   if (d.active && d.moved && d.button == 0 && (d.mode == Mode::Select || d.mode == Mode::Deselect)) {
     // Drag positions are from the corner of the view being dragged in (the whole canvas unless split).
-    const ImVec2 o(static_cast<float>(s.ui.canvas_x) * to_ui, static_cast<float>(s.ui.canvas_y) * to_ui);
-    const ImVec2 a(o.x + static_cast<float>(d.start_x) * to_ui, o.y + static_cast<float>(d.start_y) * to_ui);
-    const ImVec2 b(o.x + static_cast<float>(d.last_x) * to_ui, o.y + static_cast<float>(d.last_y) * to_ui);
+    const OverlaySpace screen{s, to_ui};
+    const ImVec2 a = screen.pixel(d.start_x, d.start_y), b = screen.pixel(d.last_x, d.last_y);
     const ImU32 c = d.mode == Mode::Select ? IM_COL32(255, 80, 60, 255) : IM_COL32(80, 140, 255, 255);
     dl->AddRectFilled(ImVec2(std::min(a.x, b.x), std::min(a.y, b.y)), ImVec2(std::max(a.x, b.x), std::max(a.y, b.y)),
                       (c & 0x00ffffff) | 0x30000000);

@@ -193,7 +193,6 @@ struct CanvasDrag {
   bool placing = false;       ///< the press placed the pivot or the 3D cursor (UiState::place_next)
   int gizmo_part = 0;         ///< the gizmo handle the press grabbed (GizmoPart::Kind; 0: none)
   int gizmo_axis = -1;
-  bool pin_added = false;  ///< Pin mode: the press added that pin
 };
 
 struct PinSolverCache;  // character_pins.cpp: the set-up solver of the current pins, locks and binding

@@ -71,8 +71,7 @@ void reanchor_pins(AppState& s) {
 }  // namespace
 
 Eigen::MatrixXd transform_about_centroid(const Eigen::MatrixXd& P, const Eigen::Matrix3d& M) {
-  const Eigen::RowVector3d c = P.colwise().mean();
-  return ((P.rowwise() - c) * M.transpose()).rowwise() + c;
+  return apply_map(P, PoseMap::about(M, P.colwise().mean()));
 }
 
 namespace {

@@ -142,11 +142,10 @@ bool gizmo_drag(AppState& s, const GizmoLayout& g, const GizmoPart& part, double
     return apply(s, RotateSelection{axis, angle}, gesture);
   }
   if (part.kind == GizmoPart::Plane) {
+    if (g.facing[a] < 0.2) return false;  // the plane seen edge-on
     // The mouse's motion in the camera plane, without its part along the plane's normal.
     Eigen::Vector3d d = (delta.x() * right - delta.y() * up) * world_per_pixel;
-    const double facing = std::abs(axis.dot(forward));
     d -= d.dot(axis) * axis;
-    if (facing < 0.2) return false;  // the plane seen edge-on
     return apply(s, TranslateSelection{d.transpose()}, gesture);
   }
   // Axis: the mouse's motion along the axis as drawn on screen.

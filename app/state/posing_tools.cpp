@@ -5,6 +5,12 @@
 
 namespace cagelab::app {
 
+namespace {
+/// How far a cage vertex's reflection may land from its partner (fraction of the cage's diagonal):
+/// hand-made cages are placed by eye.
+constexpr double kCageMirrorTolerance = 0.025;
+}  // namespace
+
 Eigen::RowVector3d pivot_point(const AppState& s) {
   const PosingTools& t = s.document.tools;
   switch (t.pivot) {
@@ -28,8 +34,7 @@ const std::vector<int>& mirror_partners_for(AppState& s, std::string* problem) {
     sc.mirror_of = s.document.cage;
     sc.mirror_plane = plane;
     if (s.has_cage()) {
-      // A cage vertex's partner within 2.5% of the cage's diagonal (hand-made cages are placed by eye).
-      const Status st = mirror_partners(s.document.cage->V, plane, 0.025, sc.mirror_partner);
+      const Status st = mirror_partners(s.document.cage->V, plane, kCageMirrorTolerance, sc.mirror_partner);
       if (!st) sc.mirror_problem = "the cage is not symmetric about " + plane_text(plane) + ": " + st.message;
     } else {
       sc.mirror_problem = "no cage";
@@ -51,7 +56,7 @@ bool detect_symmetry(AppState& s) {
     return false;
   }
   std::vector<int> partner;
-  const Status sc = mirror_partners(s.document.cage->V, r.plane, 0.025, partner);
+  const Status sc = mirror_partners(s.document.cage->V, r.plane, kCageMirrorTolerance, partner);
   if (!sc) {
     report(s, MessageLevel::Warning,
            file_name(s.document.cage_path) + ": the cage is not symmetric about the character's plane (" +

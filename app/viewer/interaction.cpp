@@ -220,9 +220,7 @@ std::optional<SelectionRectangle> handle_canvas_mouse(AppState& s, double mx, do
         d.pin = pick_pin(s, mx, my);
         if (d.pin < 0) {
           const int v = probe_vertex(s, mx, my);
-          const int before = static_cast<int>(s.document.pins.size());
           if (v >= 0) d.pin = add_pin(s, v, d.gesture);
-          d.pin_added = d.pin >= before;
         }
       }
       break;
