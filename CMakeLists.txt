@@ -28,6 +28,10 @@ if(CAGELAB_NATIVE)
 endif()
 # Vectorise the coordinate kernels' `#pragma omp simd` loops without the OpenMP runtime.
 add_compile_options(-fopenmp-simd)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # clang (the sanitizer build, at -O1) reports every `omp simd` loop it does not vectorise.
+  add_compile_options(-Wno-pass-failed)
+endif()
 if(CAGELAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,6 +50,17 @@ target_link_libraries(cagelab_core INTERFACE Eigen3::Eigen cagelab_tinyobj Threa
 # The coordinate kernels' `#pragma omp simd` loops call sqrt: without errno it becomes a vector
 # instruction (results are unchanged; this is not -ffast-math).
 target_compile_options(cagelab_core INTERFACE -fno-math-errno)
+
+# The same core with its heaviest functions compiled once (cagelab/precompiled.h): the application,
+# the Python module and the tests link this, instead of compiling every kernel and reader again in each
+# of their files. The header-only core stays complete on its own (the fuzzers and the default scene's
+# generator use it).
+file(GLOB CAGELAB_PRECOMPILED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/precompiled/*.cpp)
+add_library(cagelab_core_precompiled STATIC ${CAGELAB_PRECOMPILED_SOURCES})
+add_library(cagelab::core_precompiled ALIAS cagelab_core_precompiled)
+target_link_libraries(cagelab_core_precompiled PUBLIC cagelab::core)
+target_compile_definitions(cagelab_core_precompiled PUBLIC CAGELAB_PRECOMPILED)
+set_target_properties(cagelab_core_precompiled PROPERTIES POSITION_INDEPENDENT_CODE ON)  # the Python module links it
 
 if(CAGELAB_BUILD_APP)
   add_subdirectory(render)

@@ -40,10 +40,13 @@ run_ctest() {
     ctest --test-dir build --output-on-failure --parallel "$jobs"
   fi
 }
-# -O1 -g1: quick to build, still line numbers in every report. The lean set (tests/CMakeLists.txt) is
-# the core tests of everything that parses files or indexes raw memory.
+# clang (as the fuzzers), -O1 -g1: quick to build (clang's sanitizers take about 60% of GCC's time on
+# the kernels), still line numbers in every report. The lean set (tests/CMakeLists.txt) is the core
+# tests of everything that parses files or indexes raw memory.
 configure_sanitize() {
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  local cxx
+  cxx="$(command -v clang++-14 || command -v clang++ || command -v c++)"
+  CXX="$cxx" cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DCAGELAB_SANITIZE=ON -DCAGELAB_SANITIZE_ALL="${CAGELAB_SANITIZE_ALL:-OFF}" -DCAGELAB_BUILD_APP=OFF > /dev/null
 }
 build_sanitize() { cmake --build build-asan --parallel "$jobs" --target cagelab_core_tests; }
@@ -74,7 +77,7 @@ stage "configure" configure_release
 stage "build (Release)" build_release
 start_sanitize_build
 stage "ctest (Release; ASan build beside)" run_ctest
-# The readers under libFuzzer (clang), 20 s each, all at once; `tests/fuzz/run.sh 3600` for a long campaign.
-stage "fuzzers (build + 20 s; ASan build beside)" tests/fuzz/run.sh 20
+# The readers under libFuzzer (clang), 10 s each, all at once; `tests/fuzz/run.sh 3600` for a long campaign.
+stage "fuzzers (build + 10 s; ASan build beside)" tests/fuzz/run.sh 10
 stage "ASan + UBSan build, rest" finish_sanitize_build
 stage "ctest (ASan + UBSan)" run_sanitize

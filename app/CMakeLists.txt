@@ -1,18 +1,10 @@
-# The coordinate kernels (bind.h, stream_bind.h: large inline functions) compiled once, in one file, for
-# the application, the Python module and the app tests: each file that called them would compile them
-# all again.
-add_library(cagelab_kernels STATIC state/coords_compute.cpp)
-target_include_directories(cagelab_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cagelab_kernels PUBLIC cagelab::core)
-set_target_properties(cagelab_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)  # the Python module links it too
-
 # Everything but the entry points goes into a library that the app tests link too.
 file(GLOB_RECURSE CAGELAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# python: its module; coords_compute: cagelab_kernels.
-list(FILTER CAGELAB_APP_SOURCES EXCLUDE REGEX ".*/(main|bench_main|coords_compute)\\.cpp$|.*/app/python/.*")
+# python: its module.
+list(FILTER CAGELAB_APP_SOURCES EXCLUDE REGEX ".*/(main|bench_main)\\.cpp$|.*/app/python/.*")
 add_library(cagelab_app STATIC ${CAGELAB_APP_SOURCES})
 target_include_directories(cagelab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cagelab_app PUBLIC cagelab_kernels cagelab_render cagelab_gui_deps CLI11::CLI11
+target_link_libraries(cagelab_app PUBLIC cagelab::core_precompiled cagelab_render cagelab_gui_deps CLI11::CLI11
                                          nlohmann_json::nlohmann_json)
 target_compile_definitions(cagelab_app PUBLIC CAGELAB_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets"
                                               CAGELAB_VERSION="${PROJECT_VERSION}")

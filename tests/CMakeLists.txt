@@ -1,5 +1,5 @@
-# tests/core/*.cpp link only cagelab::core; tests/app/*.cpp link the app library; tests/cli/*.sh drive
-# the built executables.
+# tests/core/*.cpp link only the core (cagelab::core_precompiled; the header-only core under the
+# sanitizers); tests/app/*.cpp link the app library; tests/cli/*.sh drive the built executables.
 add_library(cagelab_catch_main OBJECT catch_main.cpp)
 target_link_libraries(cagelab_catch_main PUBLIC Catch2::Catch2)
 target_compile_options(cagelab_catch_main PRIVATE -O0)  # Catch2's runner: no loop worth optimising, slow to optimise
@@ -48,9 +48,9 @@ function(cagelab_test_executable name prefix)
   endforeach()
 endfunction()
 
-# The core tests in three groups: the files that bind every type of the table (bind.h, stream_bind.h:
-# every kernel, compiled once for all of them), the kernels' own tests, and the rest (files, meshes,
-# tracks). Every file of tests/core must be in one of them.
+# The core tests in three groups (their kernels come compiled once from cagelab::core_precompiled): the
+# files that bind every type of the table, the kernels' own tests, and the rest (files, meshes, tracks).
+# Every file of tests/core must be in one of them. The sanitizer build (below) tests the header-only core.
 set(CAGELAB_CORE_BIND_TESTS test_binding test_cage_gen test_coord_types test_coords_real_data test_fit_pose
                             test_frame_export test_stream_bind test_value_limits)
 set(CAGELAB_CORE_KERNEL_TESTS test_bounded_biharmonic test_green test_harmonic test_local_barycentric
@@ -77,16 +77,16 @@ foreach(src ${CAGELAB_CORE_TESTS})
     list(APPEND other_files ${src})
   endif()
 endforeach()
-# Under the sanitizers (-O1) one group holds every kernel, compiled once: split in two (bind users and
-# kernel tests) it took 550 CPU-s instead of 413, each half instantiating the kernels again. test.sh
-# builds it while the Release tests and the fuzzers run on the other core.
 if(CAGELAB_SANITIZE)
+  # The header-only core (the other build tests the precompiled one), its kernels compiled once in one
+  # group: split in two (bind users and kernel tests), each half compiled them again.
   cagelab_test_executable(cagelab_core_tests core GROUP=kernels ${bind_files} ${kernel_files} GROUP=files ${other_files})
+  target_link_libraries(cagelab_core_tests PRIVATE cagelab::core cagelab_catch_main)
 else()
   cagelab_test_executable(cagelab_core_tests core GROUP=bind ${bind_files} GROUP=kernels ${kernel_files}
                           GROUP=files ${other_files})
+  target_link_libraries(cagelab_core_tests PRIVATE cagelab::core_precompiled cagelab_catch_main)
 endif()
-target_link_libraries(cagelab_core_tests PRIVATE cagelab::core cagelab_catch_main)
 
 if(CAGELAB_BUILD_APP)
   file(GLOB CAGELAB_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)

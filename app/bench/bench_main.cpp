@@ -45,7 +45,8 @@
 #include "app/bench/fit_bench.h"
 #include "app/bench/stream_bench.h"
 #include "app/cli/options.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
+#include "cagelab/cage_gen/generate_cage.h"
 #include "app/state/memory_policy.h"
 #include "cagelab/aligned_storage.h"
 #include "cagelab/cage_check.h"
@@ -182,7 +183,7 @@ BindSample bind_once(const Mesh& character, const Mesh& cage, CoordKind kind, in
   BindSample r;
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds(), k0 = system_seconds();
-  r.status = app::compute_binding(character, cage, kind, out, {}, opt);
+  r.status = cagelab::bind(character, cage, kind, out, {}, opt);
   r.seconds = seconds_since(t0);
   r.cpu = cpu_seconds() - c0;
   r.system = system_seconds() - k0;
@@ -620,7 +621,7 @@ std::vector<Scene> grid_pairs(bool quick, const std::vector<long>& cage_sizes, i
     opt.vertices = n;
     opt.threads = threads;
     Scene s{"ogre in a generated " + std::to_string(n) + "-vertex cage", ogre, {}};
-    const Status g = app::compute_cage(ogre, opt, s.cage);
+    const Status g = cagelab::generate_cage(ogre, opt, s.cage);
     if (g) {
       s.name = "ogre in a generated cage of " + std::to_string(s.cage.vertex_count()) + " vertices";
       pairs.push_back(std::move(s));

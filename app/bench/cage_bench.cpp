@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "app/bench/stream_bench.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/cage_gen/generate_cage.h"
 
 namespace cagelab::app {
 namespace {
@@ -69,7 +69,7 @@ void bench_cage_generation(int threads, bool quick) {
     CageGenStats st;
     const bool reset = reset_peak_memory();
     const auto t0 = std::chrono::steady_clock::now();
-    const Status s = compute_cage(animal, opt, cage, &st);
+    const Status s = cagelab::generate_cage(animal, opt, cage, &st);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double peak = reset ? peak_memory_mb() : -1;
     const double target = n >= 200000 ? 15.0 : n >= 50000 ? 5.0 : 0.0;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
 #include "cagelab/fit_pose.h"
 #include "cagelab/io/read_mesh.h"
 
@@ -50,7 +50,7 @@ void fit_error_rows(const std::string& name, const std::string& dir, const std::
   Binding b;
   BindOptions bo;
   bo.threads = threads;
-  if (!app::compute_binding(character, cage, CoordKind::MeanValue, b, {}, bo)) {
+  if (!cagelab::bind(character, cage, CoordKind::MeanValue, b, {}, bo)) {
     std::printf("  %-10s (bind failed: skipped)\n", name.c_str());
     return;
   }
@@ -101,7 +101,7 @@ void bench_fit_pose(const Mesh& character, const Mesh& cage, int threads, bool q
   Binding b;
   BindOptions bo;
   bo.threads = threads;
-  if (!app::compute_binding(character, cage, CoordKind::MeanValue, b, {}, bo)) return;
+  if (!cagelab::bind(character, cage, CoordKind::MeanValue, b, {}, bo)) return;
   const Eigen::MatrixXd rest = b.deform(cage.V);
   const std::vector<PosePin> pins = random_pins(rest, 30, 1);
   std::vector<long> vertices;

@@ -12,7 +12,8 @@
 #include <string>
 #include <utility>
 
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
+#include "cagelab/stream_bind.h"
 #include "app/state/memory_policy.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
@@ -155,7 +156,7 @@ void bench_one_pose(const Mesh& character, const Mesh& cage, int threads, const 
     reset_peak_memory();
     const auto t0 = StreamClock::now();
     Binding b;
-    if (!compute_binding(character, cage, kind, b, {}, options)) return false;
+    if (!cagelab::bind(character, cage, kind, b, {}, options)) return false;
     const Eigen::MatrixXd V = b.deform(pose, threads);
     seconds = stream_seconds_since(t0);
     peak = peak_memory_mb();
@@ -163,10 +164,10 @@ void bench_one_pose(const Mesh& character, const Mesh& cage, int threads, const 
   };
   const auto warm_bind = [&](double& seconds, double& peak) {  // a second bind, on the first one's memory
     Binding b;
-    if (!compute_binding(character, cage, kind, b, {}, options)) return false;
+    if (!cagelab::bind(character, cage, kind, b, {}, options)) return false;
     b = Binding();
     const auto t0 = StreamClock::now();
-    if (!compute_binding(character, cage, kind, b, {}, options)) return false;
+    if (!cagelab::bind(character, cage, kind, b, {}, options)) return false;
     seconds = stream_seconds_since(t0);
     peak = 0;
     return true;
@@ -175,7 +176,7 @@ void bench_one_pose(const Mesh& character, const Mesh& cage, int threads, const 
     reset_peak_memory();
     const auto t0 = StreamClock::now();
     Eigen::MatrixXd V;
-    if (!compute_deform_streaming(character, cage, kind, pose, V, {}, options)) return false;
+    if (!cagelab::deform_streaming(character, cage, kind, pose, V, {}, options)) return false;
     seconds = stream_seconds_since(t0);
     peak = peak_memory_mb();
     return V.rows() == character.vertex_count();

@@ -9,7 +9,7 @@
 #include "app/cli/options.h"
 #include "app/cli/output.h"
 #include "app/io/scene_import.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/cage_gen/generate_cage.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
 
@@ -58,7 +58,7 @@ int run_cage(const CageArgs& a) {
   opt.offset = a.offset;
   Mesh cage;
   CageGenStats st;
-  s = compute_cage(character, opt, cage, &st, stderr_progress("generating the cage"));
+  s = cagelab::generate_cage(character, opt, cage, &st, stderr_progress("generating the cage"));
   if (!s) return fail(s);
   s = write_mesh(a.output, cage);
   if (!s) return fail(s);

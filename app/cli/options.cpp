@@ -6,7 +6,7 @@
 
 #include "app/cli/output.h"
 #include "app/io/scene_import.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
 #include "app/state/memory_policy.h"
 #include "cagelab/cage_check.h"
 #include "cagelab/io/read_mesh.h"
@@ -166,8 +166,8 @@ Status compute_for_command(const BindInput& in, CoordKind kind, const Mesh& char
   BindOptions opt;
   opt.threads = in.threads;
   opt.params = in.params;
-  return compute_binding(character, cage, kind, out, stderr_progress(std::string("binding ") + coord_kind_label(kind)),
-                         opt);
+  return cagelab::bind(character, cage, kind, out, stderr_progress(std::string("binding ") + coord_kind_label(kind)),
+                       opt);
 }
 
 Status bind_for_command(const BindInput& in, CoordKind kind, const Mesh& character, const Mesh& cage,

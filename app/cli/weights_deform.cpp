@@ -6,7 +6,7 @@
 #include "app/cli/cli.h"
 #include "app/cli/options.h"
 #include "app/cli/output.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/stream_bind.h"
 #include "cagelab/io/read_mesh.h"
 #include "cagelab/io/write_mesh.h"
 #include "cagelab/weights_io.h"
@@ -39,7 +39,7 @@ int run_weights(const WeightsArgs& a) {
   if (!s) return fail(s);
   print_warnings(binding_warnings(character, cage, a.scene.cage_name(), true, a.bind.threads));
   // Written while computing: the file's blocks are never all in memory, and no partial file is left.
-  s = compute_weights_file(a.output, character, cage, kind, progress_of(kind), options_of(a.bind));
+  s = cagelab::write_weights_streaming(a.output, character, cage, kind, progress_of(kind), options_of(a.bind));
   if (!s) return fail(s);
   print_warnings(s);
   return 0;
@@ -76,7 +76,7 @@ int run_deform(const DeformArgs& a) {
     s = parse_coords_option(a.bind.coords, kind);
     if (!s) return fail(s);
     print_warnings(binding_warnings(character, cage, a.scene.cage_name(), true, a.bind.threads));
-    s = compute_deform_streaming(character, cage, kind, pose.V, out.V, progress_of(kind), options_of(a.bind));
+    s = cagelab::deform_streaming(character, cage, kind, pose.V, out.V, progress_of(kind), options_of(a.bind));
     if (!s) return fail(s);
     print_warnings(s);
   }

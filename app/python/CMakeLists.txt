@@ -1,6 +1,6 @@
-# The Python module `cagelab` over the header-only core, built into build/python/ for Debian's
-# interpreter (/usr/bin/python3, found by FindPython; never the first python3 on the PATH), with
-# pybind11 and numpy from Debian. Skipped when either is missing.
+# The Python module `cagelab` over the core (cagelab::core_precompiled), built into build/python/ for
+# Debian's interpreter (/usr/bin/python3, found by FindPython; never the first python3 on the PATH),
+# with pybind11 and numpy from Debian. Skipped when either is missing.
 set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter the cagelab module is built for")
 find_package(Python 3 COMPONENTS Interpreter Development.Module)
 if(Python_FOUND)
@@ -11,10 +11,10 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-# NO_EXTRAS: no link-time optimisation or stripping, so the kernels are compiled as for the command line.
+# NO_EXTRAS: no link-time optimisation or stripping.
 pybind11_add_module(cagelab_python MODULE NO_EXTRAS module.cpp py_mesh.cpp py_binding.cpp py_animation.cpp
                     py_compare.cpp py_cage_gen.cpp)
-target_link_libraries(cagelab_python PRIVATE cagelab_kernels)  # the kernels, compiled once (app/CMakeLists.txt)
+target_link_libraries(cagelab_python PRIVATE cagelab::core_precompiled)
 target_include_directories(cagelab_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set_target_properties(cagelab_python PROPERTIES OUTPUT_NAME cagelab LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_compile_definitions(cagelab_python PRIVATE CAGELAB_VERSION="${PROJECT_VERSION}")

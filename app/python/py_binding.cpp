@@ -1,6 +1,6 @@
 // cagelab.bind, cagelab.Binding, load_weights and the table of coordinate types.
 #include "app/python/py_common.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
 #include "cagelab/coord_types.h"
 #include "cagelab/fit_pose.h"
 #include "cagelab/read_binding.h"
@@ -10,7 +10,7 @@ namespace cagelab::python {
 
 Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress,
                         const BindOptions& options) {
-  return app::compute_binding(character, cage, kind, out, progress, options);
+  return cagelab::bind(character, cage, kind, out, progress, options);
 }
 
 CoordKind coord_kind_argument(const std::string& token) {

@@ -1,6 +1,6 @@
 // cagelab.generate_cage: a closed cage around a character (cage_gen/generate_cage.h).
 #include "app/python/py_common.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/cage_gen/generate_cage.h"
 
 namespace cagelab::python {
 
@@ -21,7 +21,7 @@ void add_cage_gen_functions(py::module_& m) {
         Status s;
         {
           py::gil_scoped_release release;
-          s = app::compute_cage(ch, opt, cage, nullptr, p.progress());
+          s = cagelab::generate_cage(ch, opt, cage, nullptr, p.progress());
         }
         p.finish(s);
         return cage;

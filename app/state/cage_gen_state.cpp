@@ -7,7 +7,7 @@
 
 #include "app/state/app_state.h"
 #include "app/state/commands.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/cage_gen/generate_cage.h"
 #include "cagelab/io/write_mesh.h"
 
 namespace cagelab::app {
@@ -47,7 +47,7 @@ bool start_generate_cage(AppState& s) {
     const auto t0 = std::chrono::steady_clock::now();
     auto cage = std::make_shared<Mesh>();
     try {
-      g.status = compute_cage(*g.character, opt, *cage, &g.stats, progress);
+      g.status = cagelab::generate_cage(*g.character, opt, *cage, &g.stats, progress);
     } catch (const std::bad_alloc&) {
       g.status = Status::error("out of memory (lower the resolution)");
     }

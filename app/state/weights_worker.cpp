@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
 
 namespace cagelab::app {
 
@@ -32,7 +32,7 @@ bool WeightsWorker::start(BindJob job) {
           BindOptions options;
           options.threads = job.threads;
           options.params = job.params;
-          r.status = compute_binding(*job.character, *job.cage, kind, *binding, progress, options);
+          r.status = cagelab::bind(*job.character, *job.cage, kind, *binding, progress, options);
         } catch (const std::exception& e) {
           r.status = Status::error(std::string("binding failed: ") + e.what());
         }

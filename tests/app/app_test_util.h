@@ -9,7 +9,7 @@
 #include <string>
 
 #include "app/state/commands.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
 #include "cagelab/io/read_mesh.h"
 #include "test_util.h"
 
@@ -31,7 +31,7 @@ inline const DefaultScene& default_scene() {
     REQUIRE(cagelab::read_mesh(asset("character.obj"), *m).ok);
     REQUIRE(cagelab::read_mesh(asset("cage.obj"), *c).ok);
     auto b = std::make_shared<cagelab::Binding>();
-    REQUIRE(cagelab::app::compute_binding(*m, *c, cagelab::CoordKind::MeanValue, *b).ok);
+    REQUIRE(cagelab::bind(*m, *c, cagelab::CoordKind::MeanValue, *b).ok);
     d.character = m;
     d.cage = c;
     d.mvc = b;

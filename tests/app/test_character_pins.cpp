@@ -226,7 +226,7 @@ TEST_CASE("a pin drag shows the core's deformation of the solved pose, for linea
     AppState s;
     open_default_scene(s);
     auto b = std::make_shared<Binding>();
-    REQUIRE(compute_binding(*default_scene().character, *default_scene().cage, kind, *b).ok);
+    REQUIRE(cagelab::bind(*default_scene().character, *default_scene().cage, kind, *b).ok);
     s.bindings.push_back({default_scene().character, default_scene().cage, kind, b, "test"});
     REQUIRE(apply(s, SetCoords{kind}));
     REQUIRE(s.scene.binding == b);

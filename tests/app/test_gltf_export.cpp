@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "app/io/gltf_export.h"
-#include "app/state/coords_compute.h"
+#include "cagelab/bind.h"
 #include "cagelab/binding.h"
 #include "cagelab/keyframe_track.h"
 #include "test_util.h"
@@ -117,7 +117,7 @@ void check_animation(const tinygltf::Model& m, const std::vector<double>& times,
 TEST_CASE("glTF export at the keyframes: counts, one-hot weights, positions = core deform", "[anim][app]") {
   const Mesh cage = cube_cage(), character = octahedron();
   Binding b;
-  REQUIRE(cagelab::app::compute_binding(character, cage, CoordKind::MeanValue, b).ok);
+  REQUIRE(cagelab::bind(character, cage, CoordKind::MeanValue, b).ok);
   const KeyframeTrack track = make_track(cage);
   TempDir dir;
   const std::string path = dir.file("anim.glb");
@@ -149,7 +149,7 @@ TEST_CASE("glTF export at the keyframes: counts, one-hot weights, positions = co
 TEST_CASE("glTF export at a chosen fps, with the cage, as .gltf text, Green coordinates", "[anim][app]") {
   const Mesh cage = cube_cage(), character = octahedron();
   Binding b;
-  REQUIRE(cagelab::app::compute_binding(character, cage, CoordKind::Green, b).ok);
+  REQUIRE(cagelab::bind(character, cage, CoordKind::Green, b).ok);
   KeyframeTrack track = make_track(cage);
   track.set_interpolation(Interpolation::Smooth);
   TempDir dir;
@@ -179,7 +179,7 @@ TEST_CASE("glTF export at a chosen fps, with the cage, as .gltf text, Green coor
 TEST_CASE("glTF export refuses bad input and keeps an existing file on failure or cancel", "[anim][app]") {
   const Mesh cage = cube_cage(), character = octahedron();
   Binding b;
-  REQUIRE(cagelab::app::compute_binding(character, cage, CoordKind::MeanValue, b).ok);
+  REQUIRE(cagelab::bind(character, cage, CoordKind::MeanValue, b).ok);
   const KeyframeTrack track = make_track(cage);
   TempDir dir;
   const std::string path = dir.file("keep.glb");

@@ -25,6 +25,7 @@
 #include <string_view>
 #include <vector>
 
+#include "precompiled.h"
 #include "io/atomic_write.h"
 #include "io/text_parse.h"
 #include "keyframe_track.h"
@@ -42,8 +43,43 @@ struct AnimationWriteOptions {
 namespace io_detail {
 
 /// Parses a whole animation file held in `data`. `name` is used in messages.
-inline Status parse_animation(std::string_view data, const std::string& name, const Eigen::MatrixXd& rest_cage,
-                              KeyframeTrack& out) {
+CAGELAB_INLINE Status parse_animation(std::string_view data, const std::string& name, const Eigen::MatrixXd& rest_cage,
+                                      KeyframeTrack& out);
+
+inline void append_fixed6(std::string& b, double v) {
+  char buf[64];
+  const int n = std::snprintf(buf, sizeof buf, "%.6f", v);
+  b.append(buf, static_cast<size_t>(n > 0 ? n : 0));
+}
+
+}  // namespace io_detail
+
+/// Reads an animation for the cage whose rest pose is `rest_cage` (#C×3) from a stream; `name` is
+/// used in messages. Keyframe poses are rest_cage + displacement. Fails with a `name:line:` message,
+/// leaving `out` unchanged, for malformed lines, non-finite or negative times, repeated times,
+/// keyframe indices out of range, a file made for a cage of another vertex count, or missing lines.
+CAGELAB_INLINE Status read_animation(std::istream& in, const std::string& name, const Eigen::MatrixXd& rest_cage,
+                                     KeyframeTrack& out);
+
+/// As above, from the file at `path`.
+CAGELAB_INLINE Status read_animation(const std::string& path, const Eigen::MatrixXd& rest_cage, KeyframeTrack& out);
+
+/// Writes `track` as displacements from `rest_cage` (#C×3, the track's cage) to a stream. Fails for an
+/// empty track, a rest cage of another size, or (at 6 decimals) two keyframe times that would print
+/// the same.
+CAGELAB_INLINE Status write_animation(std::ostream& os, const std::string& name, const KeyframeTrack& track,
+                                      const Eigen::MatrixXd& rest_cage, const AnimationWriteOptions& options = {});
+
+/// Writes `track` to `path` atomically (the old file is left intact when anything fails).
+CAGELAB_INLINE Status write_animation(const std::string& path, const KeyframeTrack& track,
+                                      const Eigen::MatrixXd& rest_cage, const AnimationWriteOptions& options = {});
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_ANIMATION_IO)
+
+CAGELAB_INLINE Status io_detail::parse_animation(std::string_view data, const std::string& name,
+                                                 const Eigen::MatrixXd& rest_cage, KeyframeTrack& out) {
   const long nc = static_cast<long>(rest_cage.rows());
   if (nc == 0 || rest_cage.cols() != 3)
     return Status::error(name + ": cannot read an animation without a cage (the rest cage is empty)");
@@ -179,39 +215,23 @@ inline Status parse_animation(std::string_view data, const std::string& name, co
   return Status::success();
 }
 
-inline void append_fixed6(std::string& b, double v) {
-  char buf[64];
-  const int n = std::snprintf(buf, sizeof buf, "%.6f", v);
-  b.append(buf, static_cast<size_t>(n > 0 ? n : 0));
-}
-
-}  // namespace io_detail
-
-/// Reads an animation for the cage whose rest pose is `rest_cage` (#C×3) from a stream; `name` is
-/// used in messages. Keyframe poses are rest_cage + displacement. Fails with a `name:line:` message,
-/// leaving `out` unchanged, for malformed lines, non-finite or negative times, repeated times,
-/// keyframe indices out of range, a file made for a cage of another vertex count, or missing lines.
-inline Status read_animation(std::istream& in, const std::string& name, const Eigen::MatrixXd& rest_cage,
-                             KeyframeTrack& out) {
+CAGELAB_INLINE Status read_animation(std::istream& in, const std::string& name, const Eigen::MatrixXd& rest_cage,
+                                     KeyframeTrack& out) {
   std::string data;
   Status s = io_detail::read_stream_to_string(in, name, data);
   if (!s) return s;
   return io_detail::parse_animation(data, name, rest_cage, out);
 }
 
-/// As above, from the file at `path`.
-inline Status read_animation(const std::string& path, const Eigen::MatrixXd& rest_cage, KeyframeTrack& out) {
+CAGELAB_INLINE Status read_animation(const std::string& path, const Eigen::MatrixXd& rest_cage, KeyframeTrack& out) {
   std::string data;
   Status s = io_detail::read_file_to_string(path, data);
   if (!s) return s;
   return io_detail::parse_animation(data, path, rest_cage, out);
 }
 
-/// Writes `track` as displacements from `rest_cage` (#C×3, the track's cage) to a stream. Fails for an
-/// empty track, a rest cage of another size, or (at 6 decimals) two keyframe times that would print
-/// the same.
-inline Status write_animation(std::ostream& os, const std::string& name, const KeyframeTrack& track,
-                              const Eigen::MatrixXd& rest_cage, const AnimationWriteOptions& options = {}) {
+CAGELAB_INLINE Status write_animation(std::ostream& os, const std::string& name, const KeyframeTrack& track,
+                                      const Eigen::MatrixXd& rest_cage, const AnimationWriteOptions& options) {
   if (track.empty()) return Status::error(name + ": no keyframes to save");
   if (rest_cage.cols() != 3 || rest_cage.rows() != track.cage_vertex_count())
     return Status::error(name + ": the animation has " + std::to_string(track.cage_vertex_count()) +
@@ -256,14 +276,15 @@ inline Status write_animation(std::ostream& os, const std::string& name, const K
   return Status::success();
 }
 
-/// Writes `track` to `path` atomically (the old file is left intact when anything fails).
-inline Status write_animation(const std::string& path, const KeyframeTrack& track, const Eigen::MatrixXd& rest_cage,
-                              const AnimationWriteOptions& options = {}) {
+CAGELAB_INLINE Status write_animation(const std::string& path, const KeyframeTrack& track,
+                                      const Eigen::MatrixXd& rest_cage, const AnimationWriteOptions& options) {
   // Check first, so a refused save reports the reason rather than a generic write error.
   std::ostringstream os;
   Status s = write_animation(os, path, track, rest_cage, options);
   if (!s) return s;
   return write_file_atomically(path, os.str());
 }
+
+#endif  // CAGELAB_COMPILE_ANIMATION_IO
 
 }  // namespace cagelab

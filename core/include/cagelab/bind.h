@@ -7,81 +7,29 @@
 ///   Status s = bind(character, cage, CoordKind::Harmonic, b, progress, options);
 #include <string>
 
+#include "precompiled.h"
 #include "binding.h"
 #include "coord_types.h"
-#include "coords/bounded_biharmonic.h"
-#include "coords/green.h"
-#include "coords/harmonic.h"
-#include "coords/local_barycentric.h"
-#include "coords/max_entropy.h"
-#include "coords/max_likelihood.h"
-#include "coords/mean_value.h"
-#include "coords/quad_mean_value.h"
-#include "coords/somigliana.h"
-#include "coords/triquad_green.h"
 #include "mesh.h"
 #include "progress.h"
 #include "status.h"
 
 namespace cagelab {
 
+struct HarmonicGrid;  // coords/harmonic.h
+
 /// The fields of a type solved on a grid (coord_types.h: on_grid; harmonic, bounded biharmonic, local
 /// barycentric) for `cage`, with the type's parameters, into `out` (interpolate them at any points with
 /// harmonic_interpolate). Fails like the type's kernel, or for a type that is not on a grid.
-inline Status solve_coordinate_grid(CoordKind kind, const Mesh& cage, const CoordParams& params, HarmonicGrid& out,
-                                    const Progress& progress = {}, int threads = 0) {
-  switch (kind) {
-    case CoordKind::Harmonic:
-      return harmonic_grid_solve(cage, params.grid(), out, progress, threads);
-    case CoordKind::BoundedBiharmonic:
-      return bbw_grid_solve(cage, params.grid(), out, progress, threads);
-    case CoordKind::LocalBarycentric:
-      return lbc_grid_solve(cage, params.grid(),
-                            static_cast<LbcWeighting>(static_cast<int>(params[CoordParamId::Weighting])), out, progress,
-                            threads);
-    default:
-      return Status::error(std::string("bind: ") + coord_kind_label(kind) + " coordinates are not solved on a grid");
-  }
-}
+CAGELAB_INLINE Status solve_coordinate_grid(CoordKind kind, const Mesh& cage, const CoordParams& params,
+                                            HarmonicGrid& out, const Progress& progress = {}, int threads = 0);
 
 namespace binding_detail {
 
 /// The kernel of each type: W (#V×#C) and, for types with face terms, Psi (#V×#CF).
-inline Status compute_coordinates(CoordKind kind, const Mesh& character, const Mesh& cage, const BindOptions& options,
-                                  Eigen::MatrixXd& W, Eigen::MatrixXd& Psi, const Progress& progress) {
-  switch (kind) {
-    case CoordKind::MeanValue:
-      return mean_value_coordinates(character.V, cage.V, cage.F, W, progress, options.threads);
-    case CoordKind::Green:
-      return green_coordinates(character.V, cage.V, cage.F, W, Psi, progress, options.threads);
-    case CoordKind::Harmonic:
-      return harmonic_coordinates(character.V, cage, options.params.grid(), W, progress, options.threads);
-    case CoordKind::QuadMeanValue:
-      return quad_mean_value_coordinates(character.V, cage, W, progress, options.threads);
-    case CoordKind::TriquadGreen:
-      return triquad_green_coordinates(character.V, cage, W, Psi, progress, options.threads);
-    case CoordKind::Somigliana:
-      return somigliana_coordinates(character.V, cage, W, Psi, progress, options.threads);
-    case CoordKind::MaxEntropy:
-      return maximum_entropy_coordinates(
-          character.V, cage, static_cast<MaxEntropyPrior>(static_cast<int>(options.params[CoordParamId::Prior])), W,
-          progress, options.threads);
-    case CoordKind::MaxLikelihood:
-      return maximum_likelihood_coordinates(character.V, cage, W, progress, options.threads);
-    case CoordKind::BoundedBiharmonic:
-    case CoordKind::LocalBarycentric: {
-      HarmonicGrid solved;
-      const Status s = solve_coordinate_grid(kind, cage, options.params, solved, progress, options.threads);
-      if (!s) return s;
-      Status t = harmonic_interpolate(solved, character.V, W);
-      t.warnings.insert(t.warnings.begin(), s.warnings.begin(), s.warnings.end());
-      return t;
-    }
-    case CoordKind::None:
-      break;
-  }
-  return Status::error("bind: no coordinate kind chosen");
-}
+CAGELAB_INLINE Status compute_coordinates(CoordKind kind, const Mesh& character, const Mesh& cage,
+                                          const BindOptions& options, Eigen::MatrixXd& W, Eigen::MatrixXd& Psi,
+                                          const Progress& progress);
 
 }  // namespace binding_detail
 
@@ -121,8 +69,82 @@ inline double signed_volume(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) 
 /// the type's parameters from `options.params`. Fails (leaving `out` untouched) on an empty or
 /// non-finite input, a parameter out of range, or when cancelled through `progress`. Warnings (an open
 /// cage, vertices outside it) come back in the Status.
-inline Status bind(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress = {},
-                   const BindOptions& options = {}) {
+CAGELAB_INLINE Status bind(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out,
+                           const Progress& progress = {}, const BindOptions& options = {});
+
+}  // namespace cagelab
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h), with the kernels they call.
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_BIND)
+#include "coords/bounded_biharmonic.h"
+#include "coords/green.h"
+#include "coords/harmonic.h"
+#include "coords/local_barycentric.h"
+#include "coords/max_entropy.h"
+#include "coords/max_likelihood.h"
+#include "coords/mean_value.h"
+#include "coords/quad_mean_value.h"
+#include "coords/somigliana.h"
+#include "coords/triquad_green.h"
+
+namespace cagelab {
+
+CAGELAB_INLINE Status solve_coordinate_grid(CoordKind kind, const Mesh& cage, const CoordParams& params,
+                                            HarmonicGrid& out, const Progress& progress, int threads) {
+  switch (kind) {
+    case CoordKind::Harmonic:
+      return harmonic_grid_solve(cage, params.grid(), out, progress, threads);
+    case CoordKind::BoundedBiharmonic:
+      return bbw_grid_solve(cage, params.grid(), out, progress, threads);
+    case CoordKind::LocalBarycentric:
+      return lbc_grid_solve(cage, params.grid(),
+                            static_cast<LbcWeighting>(static_cast<int>(params[CoordParamId::Weighting])), out, progress,
+                            threads);
+    default:
+      return Status::error(std::string("bind: ") + coord_kind_label(kind) + " coordinates are not solved on a grid");
+  }
+}
+
+CAGELAB_INLINE Status binding_detail::compute_coordinates(CoordKind kind, const Mesh& character, const Mesh& cage,
+                                                          const BindOptions& options, Eigen::MatrixXd& W,
+                                                          Eigen::MatrixXd& Psi, const Progress& progress) {
+  switch (kind) {
+    case CoordKind::MeanValue:
+      return mean_value_coordinates(character.V, cage.V, cage.F, W, progress, options.threads);
+    case CoordKind::Green:
+      return green_coordinates(character.V, cage.V, cage.F, W, Psi, progress, options.threads);
+    case CoordKind::Harmonic:
+      return harmonic_coordinates(character.V, cage, options.params.grid(), W, progress, options.threads);
+    case CoordKind::QuadMeanValue:
+      return quad_mean_value_coordinates(character.V, cage, W, progress, options.threads);
+    case CoordKind::TriquadGreen:
+      return triquad_green_coordinates(character.V, cage, W, Psi, progress, options.threads);
+    case CoordKind::Somigliana:
+      return somigliana_coordinates(character.V, cage, W, Psi, progress, options.threads);
+    case CoordKind::MaxEntropy:
+      return maximum_entropy_coordinates(
+          character.V, cage, static_cast<MaxEntropyPrior>(static_cast<int>(options.params[CoordParamId::Prior])), W,
+          progress, options.threads);
+    case CoordKind::MaxLikelihood:
+      return maximum_likelihood_coordinates(character.V, cage, W, progress, options.threads);
+    case CoordKind::BoundedBiharmonic:
+    case CoordKind::LocalBarycentric: {
+      HarmonicGrid solved;
+      const Status s = solve_coordinate_grid(kind, cage, options.params, solved, progress, options.threads);
+      if (!s) return s;
+      Status t = harmonic_interpolate(solved, character.V, W);
+      t.warnings.insert(t.warnings.begin(), s.warnings.begin(), s.warnings.end());
+      return t;
+    }
+    case CoordKind::None:
+      break;
+  }
+  return Status::error("bind: no coordinate kind chosen");
+}
+
+CAGELAB_INLINE Status bind(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out,
+                           const Progress& progress, const BindOptions& options) {
   Status s = binding_detail::check_bind_input(character, cage);
   if (!s) return s;
   Binding b;
@@ -151,3 +173,5 @@ inline Status bind(const Mesh& character, const Mesh& cage, CoordKind kind, Bind
 }
 
 }  // namespace cagelab
+
+#endif  // CAGELAB_COMPILE_BIND

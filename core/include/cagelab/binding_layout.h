@@ -15,22 +15,48 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "precompiled.h"
 #include "coord_types.h"
-#include "coords/green.h"
-#include "coords/somigliana.h"
-#include "coords/triquad_green.h"
 #include "deformation_terms.h"
 #include "mesh.h"
 
 namespace cagelab {
 
 /// Kw: the columns of W (one per cage vertex for every scalar type).
-inline long vertex_columns(CoordKind kind, const Mesh& cage) {
+CAGELAB_INLINE long vertex_columns(CoordKind kind, const Mesh& cage);
+
+/// Kp: the columns of Psi (0 for types without face terms).
+CAGELAB_INLINE long face_columns(CoordKind kind, const Mesh& cage);
+
+/// The coefficients of a pose C_posed (#C×3) of `rest` (the cage the binding was made with) as
+/// deformation terms (deformation_terms.h), for the type's deformation-time parameters in `params`:
+/// one identity term over all columns for every type but Somigliana, whose fitted similarity is global.
+/// No terms when C_posed is not #C×3.
+CAGELAB_INLINE std::vector<DeformationTerm> deformation_terms(CoordKind kind, const Mesh& rest,
+                                                              const Eigen::MatrixXd& C_posed,
+                                                              const CoordParams& params);
+
+/// The (Kw + Kp)×3 coefficients of a pose C_posed (#C×3) of `rest`: its deformation terms added up
+/// (0×3 when C_posed is not #C×3).
+CAGELAB_INLINE Eigen::MatrixXd deformation_coefficients(CoordKind kind, const Mesh& rest,
+                                                        const Eigen::MatrixXd& C_posed, const CoordParams& params);
+
+}  // namespace cagelab
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h), with the kernels they call.
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_BINDING_LAYOUT)
+#include "coords/green.h"
+#include "coords/somigliana.h"
+#include "coords/triquad_green.h"
+
+namespace cagelab {
+
+CAGELAB_INLINE long vertex_columns(CoordKind kind, const Mesh& cage) {
   return kind == CoordKind::Somigliana ? somigliana_vertex_columns(cage) : cage.vertex_count();
 }
 
-/// Kp: the columns of Psi (0 for types without face terms).
-inline long face_columns(CoordKind kind, const Mesh& cage) {
+CAGELAB_INLINE long face_columns(CoordKind kind, const Mesh& cage) {
   switch (kind) {
     case CoordKind::Green:
       return cage.face_count();
@@ -43,12 +69,9 @@ inline long face_columns(CoordKind kind, const Mesh& cage) {
   }
 }
 
-/// The coefficients of a pose C_posed (#C×3) of `rest` (the cage the binding was made with) as
-/// deformation terms (deformation_terms.h), for the type's deformation-time parameters in `params`:
-/// one identity term over all columns for every type but Somigliana, whose fitted similarity is global.
-/// No terms when C_posed is not #C×3.
-inline std::vector<DeformationTerm> deformation_terms(CoordKind kind, const Mesh& rest, const Eigen::MatrixXd& C_posed,
-                                                      const CoordParams& params) {
+CAGELAB_INLINE std::vector<DeformationTerm> deformation_terms(CoordKind kind, const Mesh& rest,
+                                                              const Eigen::MatrixXd& C_posed,
+                                                              const CoordParams& params) {
   if (kind == CoordKind::Somigliana)
     return somigliana_deformation_terms(rest, C_posed,
                                         SomiglianaParams{params[CoordParamId::Nu], params[CoordParamId::Gamma]});
@@ -63,10 +86,8 @@ inline std::vector<DeformationTerm> deformation_terms(CoordKind kind, const Mesh
   return terms;
 }
 
-/// The (Kw + Kp)×3 coefficients of a pose C_posed (#C×3) of `rest`: its deformation terms added up
-/// (0×3 when C_posed is not #C×3).
-inline Eigen::MatrixXd deformation_coefficients(CoordKind kind, const Mesh& rest, const Eigen::MatrixXd& C_posed,
-                                                const CoordParams& params) {
+CAGELAB_INLINE Eigen::MatrixXd deformation_coefficients(CoordKind kind, const Mesh& rest,
+                                                        const Eigen::MatrixXd& C_posed, const CoordParams& params) {
   std::vector<DeformationTerm> terms = deformation_terms(kind, rest, C_posed, params);
   if (terms.empty()) return Eigen::MatrixXd(0, 3);
   const long ncols = vertex_columns(kind, rest) + face_columns(kind, rest);
@@ -75,3 +96,5 @@ inline Eigen::MatrixXd deformation_coefficients(CoordKind kind, const Mesh& rest
 }
 
 }  // namespace cagelab
+
+#endif  // CAGELAB_COMPILE_BINDING_LAYOUT

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "precompiled.h"
 #include "closest_point.h"
 #include "coords/parallel_blocks.h"
 #include "mesh.h"
@@ -174,54 +175,7 @@ inline void count_topology(const Eigen::MatrixXi& F, long nv, int threads, CageR
 /// Checks the topology and orientation of a cage (cage.V #C×3, cage.F #CF×3, its quads as mesh.h
 /// keeps them) on `threads` threads (0 = all): the report that `cagelab info`, the viewer, the
 /// Python module and every binding read.
-inline CageReport check_cage(const Mesh& cage, int threads = 0) {
-  CageReport r;
-  const Eigen::MatrixXd& V = cage.V;
-  const Eigen::MatrixXi& F = cage.F;
-  r.vertices = V.rows();
-  r.faces = F.rows();
-  if (V.rows() == 0 || F.rows() == 0 || V.cols() != 3 || F.cols() != 3) return r;
-  const long nf = F.rows();
-  const long nv = V.rows();
-  if ((F.array() < 0).any() || (F.array() >= nv).any()) return r;  // invalid mesh: nothing else is meaningful
-  cage_detail::count_topology(F, nv, threads, r);
-
-  // Degenerate faces and signed volume (about the centroid, for accuracy far from the origin).
-  Eigen::RowVector3d lo, hi, o;
-  cage_detail::bounds(V, lo, hi, &o);
-  const double diag = (hi - lo).norm();
-  double vol6 = 0;
-  // The checks run on the polygons: a quad's two triangles count as one face, its diagonal as no edge.
-  const Eigen::VectorXi quad_of =
-      quad_layout_error(cage).empty() ? face_quads(cage) : Eigen::VectorXi::Constant(nf, -1);
-  std::vector<char> quad_degenerate(static_cast<size_t>(cage.Q.rows()), 0);
-  for (long f = 0; f < nf; ++f) {
-    const Eigen::RowVector3d a = V.row(F(f, 0)) - o, b = V.row(F(f, 1)) - o, c = V.row(F(f, 2)) - o;
-    const double area2 = (b - a).cross(c - a).norm();
-    const bool degenerate = F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2) ||
-                            !(0.5 * area2 > kDegenerateAreaRatio * diag * diag);
-    if (quad_of(f) >= 0)
-      quad_degenerate[static_cast<size_t>(quad_of(f))] |= degenerate;
-    else
-      r.degenerate_faces += degenerate;
-    vol6 += a.dot(b.cross(c));
-  }
-  for (char d : quad_degenerate) r.degenerate_faces += d;
-  if (quad_of.size() > 0 && (quad_of.array() >= 0).any()) {
-    r.quads = cage.Q.rows();
-    r.faces -= r.quads;
-    r.edges -= r.quads;
-  }
-  r.signed_volume = vol6 / 6.0;
-  r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0;
-  r.manifold = r.non_manifold_edges == 0 && r.non_manifold_vertices == 0;
-  r.consistently_oriented = r.inconsistent_edges == 0 && r.non_manifold_edges == 0;
-  // The sign of the volume is meaningful only for a consistently oriented surface.
-  const double vol_tol = 1e-12 * diag * diag * diag;
-  if (r.consistently_oriented && std::abs(r.signed_volume) > vol_tol)
-    r.orientation = r.signed_volume > 0 ? CageOrientation::Outward : CageOrientation::Inward;
-  return r;
-}
+CAGELAB_INLINE CageReport check_cage(const Mesh& cage, int threads = 0);
 
 /// One line for logs and panels, e.g.
 /// "118 vertices, 232 faces: closed, manifold, consistently oriented, outward".
@@ -338,8 +292,63 @@ inline double winding_number(const Eigen::MatrixXd& C, const Eigen::MatrixXi& CF
 /// and is computed as the signed count of crossings of a ray (in a generic direction) with the cage:
 /// no square roots or trigonometry, so the face loop vectorises. Points whose ray passes near an edge
 /// or that lie near the surface, and every point of an open cage, use the solid-angle sum instead.
-inline long count_outside(const Eigen::MatrixXd& V, const Mesh& cage, std::vector<int>* outside = nullptr,
-                          int threads = 0) {
+CAGELAB_INLINE long count_outside(const Eigen::MatrixXd& V, const Mesh& cage, std::vector<int>* outside = nullptr,
+                                  int threads = 0);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_CAGE_CHECK)
+
+CAGELAB_INLINE CageReport check_cage(const Mesh& cage, int threads) {
+  CageReport r;
+  const Eigen::MatrixXd& V = cage.V;
+  const Eigen::MatrixXi& F = cage.F;
+  r.vertices = V.rows();
+  r.faces = F.rows();
+  if (V.rows() == 0 || F.rows() == 0 || V.cols() != 3 || F.cols() != 3) return r;
+  const long nf = F.rows();
+  const long nv = V.rows();
+  if ((F.array() < 0).any() || (F.array() >= nv).any()) return r;  // invalid mesh: nothing else is meaningful
+  cage_detail::count_topology(F, nv, threads, r);
+
+  // Degenerate faces and signed volume (about the centroid, for accuracy far from the origin).
+  Eigen::RowVector3d lo, hi, o;
+  cage_detail::bounds(V, lo, hi, &o);
+  const double diag = (hi - lo).norm();
+  double vol6 = 0;
+  // The checks run on the polygons: a quad's two triangles count as one face, its diagonal as no edge.
+  const Eigen::VectorXi quad_of =
+      quad_layout_error(cage).empty() ? face_quads(cage) : Eigen::VectorXi::Constant(nf, -1);
+  std::vector<char> quad_degenerate(static_cast<size_t>(cage.Q.rows()), 0);
+  for (long f = 0; f < nf; ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0)) - o, b = V.row(F(f, 1)) - o, c = V.row(F(f, 2)) - o;
+    const double area2 = (b - a).cross(c - a).norm();
+    const bool degenerate = F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2) ||
+                            !(0.5 * area2 > kDegenerateAreaRatio * diag * diag);
+    if (quad_of(f) >= 0)
+      quad_degenerate[static_cast<size_t>(quad_of(f))] |= degenerate;
+    else
+      r.degenerate_faces += degenerate;
+    vol6 += a.dot(b.cross(c));
+  }
+  for (char d : quad_degenerate) r.degenerate_faces += d;
+  if (quad_of.size() > 0 && (quad_of.array() >= 0).any()) {
+    r.quads = cage.Q.rows();
+    r.faces -= r.quads;
+    r.edges -= r.quads;
+  }
+  r.signed_volume = vol6 / 6.0;
+  r.closed = r.boundary_edges == 0 && r.non_manifold_edges == 0;
+  r.manifold = r.non_manifold_edges == 0 && r.non_manifold_vertices == 0;
+  r.consistently_oriented = r.inconsistent_edges == 0 && r.non_manifold_edges == 0;
+  // The sign of the volume is meaningful only for a consistently oriented surface.
+  const double vol_tol = 1e-12 * diag * diag * diag;
+  if (r.consistently_oriented && std::abs(r.signed_volume) > vol_tol)
+    r.orientation = r.signed_volume > 0 ? CageOrientation::Outward : CageOrientation::Inward;
+  return r;
+}
+
+CAGELAB_INLINE long count_outside(const Eigen::MatrixXd& V, const Mesh& cage, std::vector<int>* outside, int threads) {
   const long n = V.rows();
   if (outside) outside->clear();
   if (n == 0) return 0;
@@ -451,5 +460,7 @@ inline long count_outside(const Eigen::MatrixXd& V, const Mesh& cage, std::vecto
   }
   return count;
 }
+
+#endif  // CAGELAB_COMPILE_CAGE_CHECK
 
 }  // namespace cagelab

@@ -47,6 +47,7 @@
 #include <utility>
 #include <vector>
 
+#include "precompiled.h"
 #include "binding.h"
 #include "binding_layout.h"
 #include "coord_types.h"
@@ -202,8 +203,19 @@ inline void best_rigid_motion(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y
 
 }  // namespace fit_pose_detail
 
-inline Status FitPoseSolver::setup(const Binding& binding, const std::vector<long>& pins, const std::vector<int>& locks,
-                                   const FitPoseOptions& options) {
+// The local step: one rotation per cage vertex (improved from R when it holds one per vertex, fitted
+// from scratch otherwise; written back), then b_i = Σ_j (R_i + R_j)/2 (c_i − c_j) w. With `energy`,
+// adds R(P) at those rotations.
+
+CAGELAB_INLINE Status fit_pose(const Binding& binding, const std::vector<PosePin>& pins, const std::vector<int>& locks,
+                               const FitPoseOptions& options, Eigen::MatrixXd& C_posed);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_FIT_POSE)
+
+CAGELAB_INLINE Status FitPoseSolver::setup(const Binding& binding, const std::vector<long>& pins,
+                                           const std::vector<int>& locks, const FitPoseOptions& options) {
   *this = FitPoseSolver();
   const long nv = binding.vertex_count(), nc = binding.cage_vertex_count();
   if (binding.kind() == CoordKind::None || nv == 0 || nc == 0) return Status::error("fit-pose: the binding is empty");
@@ -297,15 +309,12 @@ inline Status FitPoseSolver::setup(const Binding& binding, const std::vector<lon
   return Status::success();
 }
 
-inline Eigen::MatrixXd FitPoseSolver::pinned_positions(const Eigen::MatrixXd& P) const {
+CAGELAB_INLINE Eigen::MatrixXd FitPoseSolver::pinned_positions(const Eigen::MatrixXd& P) const {
   if (linear_) return A_ * P;
   return A_ * coefficients(P);
 }
 
-// The local step: one rotation per cage vertex (improved from R when it holds one per vertex, fitted
-// from scratch otherwise; written back), then b_i = Σ_j (R_i + R_j)/2 (c_i − c_j) w. With `energy`,
-// adds R(P) at those rotations.
-inline Eigen::MatrixXd FitPoseSolver::prior_rhs(const Eigen::MatrixXd& P, Rotations& R, double* energy) const {
+CAGELAB_INLINE Eigen::MatrixXd FitPoseSolver::prior_rhs(const Eigen::MatrixXd& P, Rotations& R, double* energy) const {
   const Eigen::MatrixXd& C = rest_.V;
   if (options_.prior == PosePrior::Laplacian) {
     if (energy) *energy += 0.5 * ((P - C).transpose() * Q_ * (P - C)).trace();
@@ -342,14 +351,15 @@ inline Eigen::MatrixXd FitPoseSolver::prior_rhs(const Eigen::MatrixXd& P, Rotati
   return b;
 }
 
-inline double FitPoseSolver::energy(const Eigen::MatrixXd& targets, const Eigen::MatrixXd& P) const {
+CAGELAB_INLINE double FitPoseSolver::energy(const Eigen::MatrixXd& targets, const Eigen::MatrixXd& P) const {
   double r = 0;
   Rotations R;
   prior_rhs(P, R, &r);
   return 0.5 * (pinned_positions(P) - targets).squaredNorm() + mu_ * r;
 }
 
-inline void FitPoseSolver::gauss_newton_step(const Eigen::MatrixXd& targets, Eigen::MatrixXd& P, Rotations& R) const {
+CAGELAB_INLINE void FitPoseSolver::gauss_newton_step(const Eigen::MatrixXd& targets, Eigen::MatrixXd& P,
+                                                     Rotations& R) const {
   const long nf = static_cast<long>(free_.size()), np = pin_count();
   const Eigen::MatrixXd coef = coefficients(P);
   const Eigen::MatrixXd r = A_ * coef - targets;  // #pins×3
@@ -406,8 +416,8 @@ inline void FitPoseSolver::gauss_newton_step(const Eigen::MatrixXd& targets, Eig
   }
 }
 
-inline Status FitPoseSolver::solve(const Eigen::MatrixXd& targets, const Eigen::MatrixXd& C_start,
-                                   Eigen::MatrixXd& C_posed) const {
+CAGELAB_INLINE Status FitPoseSolver::solve(const Eigen::MatrixXd& targets, const Eigen::MatrixXd& C_start,
+                                           Eigen::MatrixXd& C_posed) const {
   if (!ready()) return Status::error("fit-pose: the solver is not set up");
   if (targets.rows() != pin_count() || targets.cols() != 3)
     return Status::error("fit-pose: " + std::to_string(targets.rows()) + "×" + std::to_string(targets.cols()) +
@@ -448,8 +458,8 @@ inline Status FitPoseSolver::solve(const Eigen::MatrixXd& targets, const Eigen::
   return Status::success();
 }
 
-inline Status fit_pose(const Binding& binding, const std::vector<PosePin>& pins, const std::vector<int>& locks,
-                       const FitPoseOptions& options, Eigen::MatrixXd& C_posed) {
+CAGELAB_INLINE Status fit_pose(const Binding& binding, const std::vector<PosePin>& pins, const std::vector<int>& locks,
+                               const FitPoseOptions& options, Eigen::MatrixXd& C_posed) {
   std::vector<long> vertices;
   Eigen::MatrixXd targets(static_cast<long>(pins.size()), 3);
   for (size_t k = 0; k < pins.size(); ++k) {
@@ -476,5 +486,7 @@ inline Status fit_pose(const Binding& binding, const std::vector<PosePin>& pins,
   C_posed = std::move(best);
   return Status::success();
 }
+
+#endif  // CAGELAB_COMPILE_FIT_POSE
 
 }  // namespace cagelab

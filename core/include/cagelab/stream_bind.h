@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "precompiled.h"
 #include "bind.h"
 #include "binding.h"
 #include "coord_types.h"
@@ -166,9 +167,33 @@ inline Mesh character_rows(const Mesh& character, long r0, long r1) {
 /// the blocks consumed before a failure are not undone. Warnings of the blocks come back merged.
 /// `on_failure`, when given, is called once, on the failing worker, when a block fails: consumers that
 /// wait for each other (write_weights_streaming) stop waiting then.
-inline Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind kind, const BlockConsumer& consume,
-                             const Progress& progress = {}, const BindOptions& options = {}, long block = kStreamBlock,
-                             const std::function<void()>& on_failure = {}) {
+CAGELAB_INLINE Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind kind,
+                                     const BlockConsumer& consume, const Progress& progress = {},
+                                     const BindOptions& options = {}, long block = kStreamBlock,
+                                     const std::function<void()>& on_failure = {});
+
+/// The deformed character (#V×3) of a posed cage C_posed (#C×3, the cage's faces), streamed: equal
+/// bit for bit to bind() followed by Binding::deform(C_posed), without holding W. `V_posed` is left
+/// untouched on failure (bad input, a pose of another shape, cancelled, out of memory).
+CAGELAB_INLINE Status deform_streaming(const Mesh& character, const Mesh& cage, CoordKind kind,
+                                       const Eigen::MatrixXd& C_posed, Eigen::MatrixXd& V_posed,
+                                       const Progress& progress = {}, const BindOptions& options = {});
+
+/// Writes the weights file of type `kind` for the character in the cage (the dense layout of
+/// weights_io.h, byte for byte what write_weights(path, W, Psi) writes after bind()) while computing:
+/// workers compute and format blocks in parallel, and the blocks are written in order, at most a few
+/// per thread waiting. Atomic: on failure or cancel no file is left (an existing one is unchanged).
+CAGELAB_INLINE Status write_weights_streaming(const std::string& path, const Mesh& character, const Mesh& cage,
+                                              CoordKind kind, const Progress& progress = {},
+                                              const BindOptions& options = {});
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_STREAM_BIND)
+
+CAGELAB_INLINE Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind kind,
+                                     const BlockConsumer& consume, const Progress& progress, const BindOptions& options,
+                                     long block, const std::function<void()>& on_failure) {
   const CoordType* type = find_coord_type(kind);
   if (!type) return Status::error("bind: no coordinate kind chosen");
   const bool grid_type = type->on_grid;  // solved once, then interpolated block by block
@@ -239,12 +264,9 @@ inline Status bind_streaming(const Mesh& character, const Mesh& cage, CoordKind 
   }
 }
 
-/// The deformed character (#V×3) of a posed cage C_posed (#C×3, the cage's faces), streamed: equal
-/// bit for bit to bind() followed by Binding::deform(C_posed), without holding W. `V_posed` is left
-/// untouched on failure (bad input, a pose of another shape, cancelled, out of memory).
-inline Status deform_streaming(const Mesh& character, const Mesh& cage, CoordKind kind, const Eigen::MatrixXd& C_posed,
-                               Eigen::MatrixXd& V_posed, const Progress& progress = {},
-                               const BindOptions& options = {}) {
+CAGELAB_INLINE Status deform_streaming(const Mesh& character, const Mesh& cage, CoordKind kind,
+                                       const Eigen::MatrixXd& C_posed, Eigen::MatrixXd& V_posed,
+                                       const Progress& progress, const BindOptions& options) {
   if (C_posed.rows() != cage.V.rows() || C_posed.cols() != 3)
     return Status::error("deform: the pose has " + std::to_string(C_posed.rows()) + " vertices but the cage has " +
                          std::to_string(cage.V.rows()));
@@ -265,12 +287,8 @@ inline Status deform_streaming(const Mesh& character, const Mesh& cage, CoordKin
   return s;
 }
 
-/// Writes the weights file of type `kind` for the character in the cage (the dense layout of
-/// weights_io.h, byte for byte what write_weights(path, W, Psi) writes after bind()) while computing:
-/// workers compute and format blocks in parallel, and the blocks are written in order, at most a few
-/// per thread waiting. Atomic: on failure or cancel no file is left (an existing one is unchanged).
-inline Status write_weights_streaming(const std::string& path, const Mesh& character, const Mesh& cage, CoordKind kind,
-                                      const Progress& progress = {}, const BindOptions& options = {}) {
+CAGELAB_INLINE Status write_weights_streaming(const std::string& path, const Mesh& character, const Mesh& cage,
+                                              CoordKind kind, const Progress& progress, const BindOptions& options) {
   const long window = 2L * resolve_thread_count(options.threads);  // formatted blocks waiting at most
   const long block = kStreamBlock / 4;                             // a few MB of text per block for ~1000 columns
   std::mutex mutex;
@@ -325,5 +343,7 @@ inline Status write_weights_streaming(const std::string& path, const Mesh& chara
   if (!s) return s;
   return inner;
 }
+
+#endif  // CAGELAB_COMPILE_STREAM_BIND
 
 }  // namespace cagelab

@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "precompiled.h"
 #include "binding_layout.h"
 #include "coord_types.h"
 #include "io/atomic_write.h"
@@ -308,8 +309,82 @@ inline std::string expected_widths(const std::vector<WeightsLayout>& layouts, lo
   return s;
 }
 
-inline Status parse_weights(std::string_view d, const std::string& name, long n_vertices, long n_cage_vertices,
-                            const std::vector<WeightsLayout>& layouts, WeightsFile& out, CoordKind hint, int threads) {
+CAGELAB_INLINE Status parse_weights(std::string_view d, const std::string& name, long n_vertices, long n_cage_vertices,
+                                    const std::vector<WeightsLayout>& layouts, WeightsFile& out, CoordKind hint,
+                                    int threads);
+
+/// The layouts of a cage known by its counts only: #C vertex columns, and #CF face columns for the
+/// types with face terms (as for a cage of triangles, one column per face).
+inline std::vector<WeightsLayout> count_layouts(long n_cage_vertices, long n_cage_faces) {
+  Mesh counts;  // only the counts matter to the layouts
+  counts.V = Eigen::MatrixXd::Zero(n_cage_vertices, 3);
+  counts.F = Eigen::MatrixXi::Zero(std::max(0L, n_cage_faces), 3);
+  return weights_layouts(counts);
+}
+
+CAGELAB_INLINE Status parse_weights(std::string_view d, const std::string& name, long n_vertices, long n_cage_vertices,
+                                    long n_cage_faces, WeightsFile& out, CoordKind hint, int threads);
+
+/// Appends rows [r0, r1) of the dense layout: W's values, then Psi's (when not empty), one space
+/// between values, shortest round-trip text, one line per row.
+inline void append_weight_rows(std::string& s, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Psi, long r0, long r1) {
+  const long nw = W.cols(), npsi = Psi.size() > 0 ? Psi.cols() : 0;
+  for (long r = r0; r < r1; ++r) {
+    for (long c = 0; c < nw; ++c) {
+      if (c) s += ' ';
+      append_double(s, W(r, c));
+    }
+    for (long c = 0; c < npsi; ++c) {
+      s += ' ';
+      append_double(s, Psi(r, c));
+    }
+    s += '\n';
+  }
+}
+
+}  // namespace io_detail
+
+/// Reads a weights file for a character of `n_vertices` vertices and a cage of `n_cage_vertices`
+/// vertices and `n_cage_faces` faces, of the type `hint` (None: the first type of the table with the
+/// file's width); a three-column sparse file is read as described above. Fails with `file:line:` for
+/// any other shape, a wrong line count, NaN/inf, values beyond ±kMaxWeight (value_limits.h) or
+/// garbage; `out` is then unchanged. The counts stand for a cage of triangles (one face column per
+/// face for types with face terms); give the cage itself (the overload below) for layouts that depend
+/// on its quads.
+
+CAGELAB_INLINE Status read_weights(const std::string& path, long n_vertices, long n_cage_vertices, long n_cage_faces,
+                                   WeightsFile& out, CoordKind hint = CoordKind::None, int threads = 0);
+
+/// The same for the layouts of `cage` (weights_layouts()): the widths of every type for this cage.
+CAGELAB_INLINE Status read_weights(const std::string& path, long n_vertices, const Mesh& cage, WeightsFile& out,
+                                   CoordKind hint = CoordKind::None, int threads = 0);
+
+/// The same from a stream; `name` prefixes every message.
+CAGELAB_INLINE Status read_weights(std::istream& in, const std::string& name, long n_vertices, long n_cage_vertices,
+                                   long n_cage_faces, WeightsFile& out, CoordKind hint = CoordKind::None,
+                                   int threads = 0);
+
+/// Reads the sparse `cage_vertex mesh_vertex weight` layout into W (#V×#C, missing pairs 0).
+/// Indices are checked; a pair given twice is an error. `W` is unchanged on failure.
+CAGELAB_INLINE Status read_sparse_weights(const std::string& path, long n_vertices, long n_cage_vertices,
+                                          Eigen::MatrixXd& W);
+
+/// Writes weights in the dense layout: row i holds W.row(i) and then, when Psi is not empty,
+/// Psi.row(i). Full precision (bit-exact round trip), atomic (see io/atomic_write.h).
+CAGELAB_INLINE Status write_weights(std::ostream& os, const std::string& name, const Eigen::MatrixXd& W,
+                                    const Eigen::MatrixXd& Psi = Eigen::MatrixXd(), int threads = 0);
+
+/// Writes a weights file atomically; the old file is unchanged on failure.
+CAGELAB_INLINE Status write_weights(const std::string& path, const Eigen::MatrixXd& W,
+                                    const Eigen::MatrixXd& Psi = Eigen::MatrixXd(), int threads = 0);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_WEIGHTS_IO)
+
+CAGELAB_INLINE Status io_detail::parse_weights(std::string_view d, const std::string& name, long n_vertices,
+                                               long n_cage_vertices, const std::vector<WeightsLayout>& layouts,
+                                               WeightsFile& out, CoordKind hint, int threads) {
   if (n_vertices <= 0 || n_cage_vertices <= 0)
     return Status::error(name + ": cannot read weights for an empty mesh or cage");
   const std::vector<size_t> starts = line_starts(d, threads);
@@ -375,50 +450,15 @@ inline Status parse_weights(std::string_view d, const std::string& name, long n_
   return Status::success();
 }
 
-/// The layouts of a cage known by its counts only: #C vertex columns, and #CF face columns for the
-/// types with face terms (as for a cage of triangles, one column per face).
-inline std::vector<WeightsLayout> count_layouts(long n_cage_vertices, long n_cage_faces) {
-  Mesh counts;  // only the counts matter to the layouts
-  counts.V = Eigen::MatrixXd::Zero(n_cage_vertices, 3);
-  counts.F = Eigen::MatrixXi::Zero(std::max(0L, n_cage_faces), 3);
-  return weights_layouts(counts);
-}
-
-inline Status parse_weights(std::string_view d, const std::string& name, long n_vertices, long n_cage_vertices,
-                            long n_cage_faces, WeightsFile& out, CoordKind hint, int threads) {
+CAGELAB_INLINE Status io_detail::parse_weights(std::string_view d, const std::string& name, long n_vertices,
+                                               long n_cage_vertices, long n_cage_faces, WeightsFile& out,
+                                               CoordKind hint, int threads) {
   return parse_weights(d, name, n_vertices, n_cage_vertices, count_layouts(n_cage_vertices, n_cage_faces), out, hint,
                        threads);
 }
 
-/// Appends rows [r0, r1) of the dense layout: W's values, then Psi's (when not empty), one space
-/// between values, shortest round-trip text, one line per row.
-inline void append_weight_rows(std::string& s, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Psi, long r0, long r1) {
-  const long nw = W.cols(), npsi = Psi.size() > 0 ? Psi.cols() : 0;
-  for (long r = r0; r < r1; ++r) {
-    for (long c = 0; c < nw; ++c) {
-      if (c) s += ' ';
-      append_double(s, W(r, c));
-    }
-    for (long c = 0; c < npsi; ++c) {
-      s += ' ';
-      append_double(s, Psi(r, c));
-    }
-    s += '\n';
-  }
-}
-
-}  // namespace io_detail
-
-/// Reads a weights file for a character of `n_vertices` vertices and a cage of `n_cage_vertices`
-/// vertices and `n_cage_faces` faces, of the type `hint` (None: the first type of the table with the
-/// file's width); a three-column sparse file is read as described above. Fails with `file:line:` for
-/// any other shape, a wrong line count, NaN/inf, values beyond ±kMaxWeight (value_limits.h) or
-/// garbage; `out` is then unchanged. The counts stand for a cage of triangles (one face column per
-/// face for types with face terms); give the cage itself (the overload below) for layouts that depend
-/// on its quads.
-
-inline Status read_weights(const std::string& path, long n_vertices, long n_cage_vertices, long n_cage_faces,
-                           WeightsFile& out, CoordKind hint = CoordKind::None, int threads = 0) {
+CAGELAB_INLINE Status read_weights(const std::string& path, long n_vertices, long n_cage_vertices, long n_cage_faces,
+                                   WeightsFile& out, CoordKind hint, int threads) {
   io_detail::FileView f;
   Status s = f.open(path);
   if (!s) return s;
@@ -428,9 +468,8 @@ inline Status read_weights(const std::string& path, long n_vertices, long n_cage
   return s;
 }
 
-/// The same for the layouts of `cage` (weights_layouts()): the widths of every type for this cage.
-inline Status read_weights(const std::string& path, long n_vertices, const Mesh& cage, WeightsFile& out,
-                           CoordKind hint = CoordKind::None, int threads = 0) {
+CAGELAB_INLINE Status read_weights(const std::string& path, long n_vertices, const Mesh& cage, WeightsFile& out,
+                                   CoordKind hint, int threads) {
   io_detail::FileView f;
   Status s = f.open(path);
   if (!s) return s;
@@ -441,9 +480,8 @@ inline Status read_weights(const std::string& path, long n_vertices, const Mesh&
   return s;
 }
 
-/// The same from a stream; `name` prefixes every message.
-inline Status read_weights(std::istream& in, const std::string& name, long n_vertices, long n_cage_vertices,
-                           long n_cage_faces, WeightsFile& out, CoordKind hint = CoordKind::None, int threads = 0) {
+CAGELAB_INLINE Status read_weights(std::istream& in, const std::string& name, long n_vertices, long n_cage_vertices,
+                                   long n_cage_faces, WeightsFile& out, CoordKind hint, int threads) {
   std::string data;
   Status s = io_detail::read_stream_to_string(in, name, data);
   if (!s) return s;
@@ -453,9 +491,8 @@ inline Status read_weights(std::istream& in, const std::string& name, long n_ver
   return s;
 }
 
-/// Reads the sparse `cage_vertex mesh_vertex weight` layout into W (#V×#C, missing pairs 0).
-/// Indices are checked; a pair given twice is an error. `W` is unchanged on failure.
-inline Status read_sparse_weights(const std::string& path, long n_vertices, long n_cage_vertices, Eigen::MatrixXd& W) {
+CAGELAB_INLINE Status read_sparse_weights(const std::string& path, long n_vertices, long n_cage_vertices,
+                                          Eigen::MatrixXd& W) {
   if (n_vertices <= 0 || n_cage_vertices <= 0)
     return Status::error(path + ": cannot read weights for an empty mesh or cage");
   io_detail::FileView f;
@@ -466,10 +503,8 @@ inline Status read_sparse_weights(const std::string& path, long n_vertices, long
   return io_detail::parse_sparse_weights(f.view(), starts, path, n_vertices, n_cage_vertices, W);
 }
 
-/// Writes weights in the dense layout: row i holds W.row(i) and then, when Psi is not empty,
-/// Psi.row(i). Full precision (bit-exact round trip), atomic (see io/atomic_write.h).
-inline Status write_weights(std::ostream& os, const std::string& name, const Eigen::MatrixXd& W,
-                            const Eigen::MatrixXd& Psi = Eigen::MatrixXd(), int threads = 0) {
+CAGELAB_INLINE Status write_weights(std::ostream& os, const std::string& name, const Eigen::MatrixXd& W,
+                                    const Eigen::MatrixXd& Psi, int threads) {
   if (Psi.size() > 0 && Psi.rows() != W.rows())
     return Status::error(name + ": Psi has " + std::to_string(Psi.rows()) + " rows but W has " +
                          std::to_string(W.rows()));
@@ -511,9 +546,8 @@ inline Status write_weights(std::ostream& os, const std::string& name, const Eig
   return Status::success();
 }
 
-/// Writes a weights file atomically; the old file is unchanged on failure.
-inline Status write_weights(const std::string& path, const Eigen::MatrixXd& W,
-                            const Eigen::MatrixXd& Psi = Eigen::MatrixXd(), int threads = 0) {
+CAGELAB_INLINE Status write_weights(const std::string& path, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Psi,
+                                    int threads) {
   if (Psi.size() > 0 && Psi.rows() != W.rows())
     return Status::error(path + ": Psi has " + std::to_string(Psi.rows()) + " rows but W has " +
                          std::to_string(W.rows()));
@@ -526,5 +560,7 @@ inline Status write_weights(const std::string& path, const Eigen::MatrixXd& W,
   });
   return s;
 }
+
+#endif  // CAGELAB_COMPILE_WEIGHTS_IO
 
 }  // namespace cagelab

@@ -20,13 +20,12 @@
 #include <string>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../cage_check.h"
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
-#include "constrained_simplify.h"
 #include "validate_cage.h"
-#include "voxel_solid.h"
 
 namespace cagelab {
 
@@ -96,8 +95,32 @@ inline double surface_area(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
 namespace cage_gen_detail {
 
 /// One run of the pipeline at voxel resolution `res` (input already checked).
-inline Status generate_cage_at(const Mesh& character, const CageGenOptions& opt, int res, Mesh& cage,
-                               CageGenStats* stats, const Progress& progress) {
+CAGELAB_INLINE Status generate_cage_at(const Mesh& character, const CageGenOptions& opt, int res, Mesh& cage,
+                                       CageGenStats* stats, const Progress& progress);
+
+}  // namespace cage_gen_detail
+
+/// Generates a cage of about `opt.vertices` vertices around `character` (V #V×3, F #F×3): closed,
+/// 2-manifold, outward, without self-intersection, enclosing every character vertex strictly with
+/// clearance, as check_generated_cage verifies. With the default resolution, a run that fails a
+/// requirement is tried once more on a grid 1.5 times finer (the progress then starts over). On
+/// failure `cage` is left untouched and the message says which requirement failed and what to
+/// change; "cancelled" when `progress` cancelled.
+CAGELAB_INLINE Status generate_cage(const Mesh& character, const CageGenOptions& opt, Mesh& cage,
+                                    CageGenStats* stats = nullptr, const Progress& progress = no_progress());
+
+}  // namespace cagelab
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h), with the kernels they call.
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_GENERATE_CAGE)
+#include "constrained_simplify.h"
+#include "voxel_solid.h"
+
+namespace cagelab {
+
+CAGELAB_INLINE Status cage_gen_detail::generate_cage_at(const Mesh& character, const CageGenOptions& opt, int res,
+                                                        Mesh& cage, CageGenStats* stats, const Progress& progress) {
   using namespace cage_gen;
   using clock = std::chrono::steady_clock;
   CageGenStats st;
@@ -216,16 +239,8 @@ inline Status generate_cage_at(const Mesh& character, const CageGenOptions& opt,
   return s;
 }
 
-}  // namespace cage_gen_detail
-
-/// Generates a cage of about `opt.vertices` vertices around `character` (V #V×3, F #F×3): closed,
-/// 2-manifold, outward, without self-intersection, enclosing every character vertex strictly with
-/// clearance, as check_generated_cage verifies. With the default resolution, a run that fails a
-/// requirement is tried once more on a grid 1.5 times finer (the progress then starts over). On
-/// failure `cage` is left untouched and the message says which requirement failed and what to
-/// change; "cancelled" when `progress` cancelled.
-inline Status generate_cage(const Mesh& character, const CageGenOptions& opt, Mesh& cage, CageGenStats* stats = nullptr,
-                            const Progress& progress = no_progress()) {
+CAGELAB_INLINE Status generate_cage(const Mesh& character, const CageGenOptions& opt, Mesh& cage, CageGenStats* stats,
+                                    const Progress& progress) {
   Status s = cage_gen_detail::check_input(character, opt);
   if (!s) return s;
   const int res = opt.resolution > 0 ? opt.resolution : default_cage_resolution(opt.vertices);
@@ -236,3 +251,5 @@ inline Status generate_cage(const Mesh& character, const CageGenOptions& opt, Me
 }
 
 }  // namespace cagelab
+
+#endif  // CAGELAB_COMPILE_GENERATE_CAGE

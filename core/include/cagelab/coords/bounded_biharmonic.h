@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "../precompiled.h"
 #include "grid_weights.h"
 
 namespace cagelab {
@@ -216,8 +217,23 @@ inline Status bbw_admm(const HarmonicSystem& sys, const SpMatR& A, Fields& X, St
 /// everywhere, an optimisation that did not converge within settings.max_iterations) come back in the
 /// Status. Fails, leaving `out` untouched, on a bad cage or grid, running out of memory, or when
 /// cancelled through `progress` (message "cancelled"). `threads` ≤ 0: all hardware threads.
-inline Status bbw_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, const Progress& progress = {},
-                             int threads = 0, const GridSolverSettings& settings = {}) {
+CAGELAB_INLINE Status bbw_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, const Progress& progress = {},
+                                     int threads = 0, const GridSolverSettings& settings = {});
+
+/// Bounded biharmonic weights W (#V×#C) of the points V (#V×3) in the cage (see bbw_grid_solve): W ≥ 0,
+/// W ≤ 1, rows sum to 1; the hat functions on the cage to the grid's accuracy; not linearly precise.
+/// Points outside the cage or where it is thinner than a cell get the closest cage point's values (a
+/// warning counts them). Fails like bbw_grid_solve, or on empty / non-finite points, leaving W untouched.
+CAGELAB_INLINE Status bounded_biharmonic_weights(const Eigen::MatrixXd& V, const Mesh& cage, int grid,
+                                                 Eigen::MatrixXd& W, const Progress& progress = {}, int threads = 0,
+                                                 const GridSolverSettings& settings = {});
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_BOUNDED_BIHARMONIC)
+
+CAGELAB_INLINE Status bbw_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, const Progress& progress,
+                                     int threads, const GridSolverSettings& settings) {
   using namespace bbw_detail;
   return grid_solve(cage, grid, kBbwName, 0.3, out, progress, threads,
                     [&](HarmonicSystem& sys, const SpMatR& A, Fields& X, Status& result) {
@@ -225,16 +241,14 @@ inline Status bbw_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, cons
                     });
 }
 
-/// Bounded biharmonic weights W (#V×#C) of the points V (#V×3) in the cage (see bbw_grid_solve): W ≥ 0,
-/// W ≤ 1, rows sum to 1; the hat functions on the cage to the grid's accuracy; not linearly precise.
-/// Points outside the cage or where it is thinner than a cell get the closest cage point's values (a
-/// warning counts them). Fails like bbw_grid_solve, or on empty / non-finite points, leaving W untouched.
-inline Status bounded_biharmonic_weights(const Eigen::MatrixXd& V, const Mesh& cage, int grid, Eigen::MatrixXd& W,
-                                         const Progress& progress = {}, int threads = 0,
-                                         const GridSolverSettings& settings = {}) {
+CAGELAB_INLINE Status bounded_biharmonic_weights(const Eigen::MatrixXd& V, const Mesh& cage, int grid,
+                                                 Eigen::MatrixXd& W, const Progress& progress, int threads,
+                                                 const GridSolverSettings& settings) {
   return grid_weights_detail::solve_and_interpolate(V, bbw_detail::kBbwName, W, [&](HarmonicGrid& solved) {
     return bbw_grid_solve(cage, grid, solved, progress, threads, settings);
   });
 }
+
+#endif  // CAGELAB_COMPILE_BOUNDED_BIHARMONIC
 
 }  // namespace cagelab

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../aligned_storage.h"
 #include "../closest_point.h"
 #include "../mesh.h"
@@ -473,9 +474,17 @@ inline Eigen::MatrixXd green_face_terms(const Eigen::MatrixXd& C_rest, const Eig
 /// outward-oriented triangle cage C (#C×3), CF (#CF×3), on `threads` threads (0 = all). Points outside
 /// the cage are reported as a warning (their coordinates use the exterior extension). Fails on empty
 /// input or when `progress` cancels; Phi and Psi are then left untouched.
-inline Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd& C, const Eigen::MatrixXi& CF,
-                                Eigen::MatrixXd& Phi, Eigen::MatrixXd& Psi, const Progress& progress = {},
-                                int threads = 0) {
+CAGELAB_INLINE Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd& C, const Eigen::MatrixXi& CF,
+                                        Eigen::MatrixXd& Phi, Eigen::MatrixXd& Psi, const Progress& progress = {},
+                                        int threads = 0);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_GREEN)
+
+CAGELAB_INLINE Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd& C, const Eigen::MatrixXi& CF,
+                                        Eigen::MatrixXd& Phi, Eigen::MatrixXd& Psi, const Progress& progress,
+                                        int threads) {
   if (V.rows() == 0 || V.cols() != 3) return Status::error("Green coordinates: no character vertices");
   if (C.rows() == 0 || C.cols() != 3 || CF.rows() == 0 || CF.cols() != 3)
     return Status::error("Green coordinates: empty cage");
@@ -499,5 +508,7 @@ inline Status green_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd&
         outside_warning(outside, nv, "Green coordinates use the exterior extension through the nearest face"));
   return s;
 }
+
+#endif  // CAGELAB_COMPILE_GREEN
 
 }  // namespace cagelab

@@ -43,6 +43,7 @@
 #include <thread>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../cage_check.h"
 #include "../closest_point.h"
 #include "multigrid.h"
@@ -503,8 +504,37 @@ inline Status solve_handles(HarmonicSystem& sys, Status& result, const Progress&
 /// Cost: one multigrid-preconditioned CG solve (multigrid.h) per cage vertex, four handles at a time
 /// per thread; memory grows with the grid³ nodes, and the solving threads are capped so that their
 /// scratch stays within a fixed budget. The results do not depend on the thread count.
-inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, int grid, Eigen::MatrixXd& W,
-                                   const Progress& progress = {}, int threads = 0) {
+CAGELAB_INLINE Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, int grid, Eigen::MatrixXd& W,
+                                           const Progress& progress = {}, int threads = 0);
+
+/// A cage's harmonic fields solved on their grid once, to interpolate at any points later
+/// (harmonic_interpolate): what streamed binding (stream_bind.h) keeps instead of W. Holds the grid
+/// solution of every handle (#unknowns × #C doubles) and two ints per grid node.
+struct HarmonicGrid {
+  harmonic_detail::HarmonicSystem system;
+  std::vector<harmonic_detail::Block<harmonic_detail::kHandleBlock>> X;  ///< per block of handles
+  int grid = 0;
+  std::string name = harmonic_detail::kHarmonicName;  ///< the type's name in messages
+};
+
+/// Solves the harmonic fields of `cage` on a grid of `grid` cells (see harmonic_coordinates) into
+/// `out`. Warnings (an open cage, an unconverged solve) come back in the Status. Fails like
+/// harmonic_coordinates, leaving `out` untouched.
+CAGELAB_INLINE Status harmonic_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, const Progress& progress = {},
+                                          int threads = 0);
+
+/// Harmonic coordinates W (#V×#C) of the points V (#V×3) from a solved grid: row for row what
+/// harmonic_coordinates gives for the same cage and grid, bit for bit. The other grid types
+/// (bounded_biharmonic.h, local_barycentric.h) interpolate their solved grids with it too. A warning counts the points
+/// outside the cage or in parts thinner than a cell.
+CAGELAB_INLINE Status harmonic_interpolate(const HarmonicGrid& solved, const Eigen::MatrixXd& V, Eigen::MatrixXd& W);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_HARMONIC)
+
+CAGELAB_INLINE Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, int grid, Eigen::MatrixXd& W,
+                                           const Progress& progress, int threads) {
   using namespace harmonic_detail;
   Status s = check_harmonic_points(V);
   if (s) s = check_harmonic_cage(cage, grid);
@@ -532,21 +562,8 @@ inline Status harmonic_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, i
   }
 }
 
-/// A cage's harmonic fields solved on their grid once, to interpolate at any points later
-/// (harmonic_interpolate): what streamed binding (stream_bind.h) keeps instead of W. Holds the grid
-/// solution of every handle (#unknowns × #C doubles) and two ints per grid node.
-struct HarmonicGrid {
-  harmonic_detail::HarmonicSystem system;
-  std::vector<harmonic_detail::Block<harmonic_detail::kHandleBlock>> X;  ///< per block of handles
-  int grid = 0;
-  std::string name = harmonic_detail::kHarmonicName;  ///< the type's name in messages
-};
-
-/// Solves the harmonic fields of `cage` on a grid of `grid` cells (see harmonic_coordinates) into
-/// `out`. Warnings (an open cage, an unconverged solve) come back in the Status. Fails like
-/// harmonic_coordinates, leaving `out` untouched.
-inline Status harmonic_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, const Progress& progress = {},
-                                  int threads = 0) {
+CAGELAB_INLINE Status harmonic_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out, const Progress& progress,
+                                          int threads) {
   using namespace harmonic_detail;
   Status s = check_harmonic_cage(cage, grid);
   if (!s) return s;
@@ -570,11 +587,7 @@ inline Status harmonic_grid_solve(const Mesh& cage, int grid, HarmonicGrid& out,
   }
 }
 
-/// Harmonic coordinates W (#V×#C) of the points V (#V×3) from a solved grid: row for row what
-/// harmonic_coordinates gives for the same cage and grid, bit for bit. The other grid types
-/// (bounded_biharmonic.h, local_barycentric.h) interpolate their solved grids with it too. A warning counts the points
-/// outside the cage or in parts thinner than a cell.
-inline Status harmonic_interpolate(const HarmonicGrid& solved, const Eigen::MatrixXd& V, Eigen::MatrixXd& W) {
+CAGELAB_INLINE Status harmonic_interpolate(const HarmonicGrid& solved, const Eigen::MatrixXd& V, Eigen::MatrixXd& W) {
   using namespace harmonic_detail;
   Status s = check_harmonic_points(V, solved.name);
   if (!s) return s;
@@ -593,5 +606,7 @@ inline Status harmonic_interpolate(const HarmonicGrid& solved, const Eigen::Matr
     return Status::error(solved.name + ": out of memory (grid " + std::to_string(solved.grid) + ")");
   }
 }
+
+#endif  // CAGELAB_COMPILE_HARMONIC
 
 }  // namespace cagelab

@@ -49,6 +49,7 @@
 #include <utility>
 #include <vector>
 
+#include "../precompiled.h"
 #include "grid_weights.h"
 
 namespace cagelab {
@@ -391,8 +392,25 @@ inline Status lbc_admm(const HarmonicSystem& sys, const SpMatR& A, LbcWeighting 
 /// within settings.max_iterations) come back in the Status. Fails, leaving `out` untouched, on a bad cage
 /// or grid, coplanar cage vertices, running out of memory, or when cancelled through `progress`
 /// ("cancelled"). `threads` ≤ 0: all hardware threads.
-inline Status lbc_grid_solve(const Mesh& cage, int grid, LbcWeighting scheme, HarmonicGrid& out,
-                             const Progress& progress = {}, int threads = 0, const GridSolverSettings& settings = {}) {
+CAGELAB_INLINE Status lbc_grid_solve(const Mesh& cage, int grid, LbcWeighting scheme, HarmonicGrid& out,
+                                     const Progress& progress = {}, int threads = 0,
+                                     const GridSolverSettings& settings = {});
+
+/// Local barycentric coordinates W (#V×#C) of the points V (#V×3) in the cage (see lbc_grid_solve):
+/// W ≥ 0, rows sum to 1, W·C ≈ V and the hat functions on the cage to the grid's accuracy. Points
+/// outside the cage or where it is thinner than a cell get the closest cage point's values (a warning
+/// counts them). Fails like lbc_grid_solve, or on empty / non-finite points, leaving W untouched.
+CAGELAB_INLINE Status local_barycentric_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, int grid,
+                                                    LbcWeighting scheme, Eigen::MatrixXd& W,
+                                                    const Progress& progress = {}, int threads = 0,
+                                                    const GridSolverSettings& settings = {});
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_LOCAL_BARYCENTRIC)
+
+CAGELAB_INLINE Status lbc_grid_solve(const Mesh& cage, int grid, LbcWeighting scheme, HarmonicGrid& out,
+                                     const Progress& progress, int threads, const GridSolverSettings& settings) {
   using namespace lbc_detail;
   return grid_solve(cage, grid, kLbcName, 0.3, out, progress, threads,
                     [&](HarmonicSystem& sys, const SpMatR& A, Fields& X, Status& result) {
@@ -400,16 +418,14 @@ inline Status lbc_grid_solve(const Mesh& cage, int grid, LbcWeighting scheme, Ha
                     });
 }
 
-/// Local barycentric coordinates W (#V×#C) of the points V (#V×3) in the cage (see lbc_grid_solve):
-/// W ≥ 0, rows sum to 1, W·C ≈ V and the hat functions on the cage to the grid's accuracy. Points
-/// outside the cage or where it is thinner than a cell get the closest cage point's values (a warning
-/// counts them). Fails like lbc_grid_solve, or on empty / non-finite points, leaving W untouched.
-inline Status local_barycentric_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, int grid, LbcWeighting scheme,
-                                            Eigen::MatrixXd& W, const Progress& progress = {}, int threads = 0,
-                                            const GridSolverSettings& settings = {}) {
+CAGELAB_INLINE Status local_barycentric_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, int grid,
+                                                    LbcWeighting scheme, Eigen::MatrixXd& W, const Progress& progress,
+                                                    int threads, const GridSolverSettings& settings) {
   return grid_weights_detail::solve_and_interpolate(V, lbc_detail::kLbcName, W, [&](HarmonicGrid& solved) {
     return lbc_grid_solve(cage, grid, scheme, solved, progress, threads, settings);
   });
 }
+
+#endif  // CAGELAB_COMPILE_LOCAL_BARYCENTRIC
 
 }  // namespace cagelab

@@ -44,6 +44,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
@@ -249,9 +250,34 @@ void solve_group(const MaxEntropyCage& cage, const point_solve_detail::Frame& fr
 }
 
 /// maximum_entropy_coordinates with explicit solve limits (tests force non-convergence with them).
-inline Status maximum_entropy_coordinates_limited(const Eigen::MatrixXd& V, const Mesh& cage, MaxEntropyPrior prior,
-                                                  Eigen::MatrixXd& W, const Progress& progress, int threads,
-                                                  PointSolveReport* report, const point_solve_detail::Limits& limits) {
+CAGELAB_INLINE Status maximum_entropy_coordinates_limited(const Eigen::MatrixXd& V, const Mesh& cage,
+                                                          MaxEntropyPrior prior, Eigen::MatrixXd& W,
+                                                          const Progress& progress, int threads,
+                                                          PointSolveReport* report,
+                                                          const point_solve_detail::Limits& limits);
+
+}  // namespace mec_detail
+
+/// Maximum entropy coordinates W (#V×#C, column-major, rows sum to 1, non-negative) of the points V
+/// (#V×3) with respect to the closed, outward-oriented triangle cage (cage.V #C×3, cage.F #CF×3) and the
+/// prior `prior`, on `threads` threads (0 = all). Points on and outside the cage, and points whose solve
+/// does not converge, get the values described at the top of this file; the Status warns about the
+/// latter two, and `report` (if given) counts the Newton iterations and lists the points that did not
+/// converge. Fails on empty, non-finite or out-of-range input, or when `progress` cancels; W is then
+/// left untouched.
+CAGELAB_INLINE Status maximum_entropy_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, MaxEntropyPrior prior,
+                                                  Eigen::MatrixXd& W, const Progress& progress = {}, int threads = 0,
+                                                  PointSolveReport* report = nullptr);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_MAX_ENTROPY)
+
+CAGELAB_INLINE Status mec_detail::maximum_entropy_coordinates_limited(const Eigen::MatrixXd& V, const Mesh& cage,
+                                                                      MaxEntropyPrior prior, Eigen::MatrixXd& W,
+                                                                      const Progress& progress, int threads,
+                                                                      PointSolveReport* report,
+                                                                      const point_solve_detail::Limits& limits) {
   constexpr const char* name = "maximum entropy coordinates";
   Status s = point_solve_detail::check_input(name, V, cage);
   if (!s) return s;
@@ -269,20 +295,13 @@ inline Status maximum_entropy_coordinates_limited(const Eigen::MatrixXd& V, cons
   return prior == MaxEntropyPrior::Area ? run(std::true_type{}) : run(std::false_type{});
 }
 
-}  // namespace mec_detail
-
-/// Maximum entropy coordinates W (#V×#C, column-major, rows sum to 1, non-negative) of the points V
-/// (#V×3) with respect to the closed, outward-oriented triangle cage (cage.V #C×3, cage.F #CF×3) and the
-/// prior `prior`, on `threads` threads (0 = all). Points on and outside the cage, and points whose solve
-/// does not converge, get the values described at the top of this file; the Status warns about the
-/// latter two, and `report` (if given) counts the Newton iterations and lists the points that did not
-/// converge. Fails on empty, non-finite or out-of-range input, or when `progress` cancels; W is then
-/// left untouched.
-inline Status maximum_entropy_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, MaxEntropyPrior prior,
-                                          Eigen::MatrixXd& W, const Progress& progress = {}, int threads = 0,
-                                          PointSolveReport* report = nullptr) {
+CAGELAB_INLINE Status maximum_entropy_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, MaxEntropyPrior prior,
+                                                  Eigen::MatrixXd& W, const Progress& progress, int threads,
+                                                  PointSolveReport* report) {
   return mec_detail::maximum_entropy_coordinates_limited(V, cage, prior, W, progress, threads, report,
                                                          point_solve_detail::Limits{});
 }
+
+#endif  // CAGELAB_COMPILE_MAX_ENTROPY
 
 }  // namespace cagelab

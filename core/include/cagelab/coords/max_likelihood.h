@@ -36,6 +36,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../mesh.h"
 #include "../progress.h"
 #include "../status.h"
@@ -186,9 +187,32 @@ inline void solve_group(const MeanValueCage& cage, const point_solve_detail::Fra
 }
 
 /// maximum_likelihood_coordinates with explicit solve limits (tests force non-convergence with them).
-inline Status maximum_likelihood_coordinates_limited(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
-                                                     const Progress& progress, int threads, PointSolveReport* report,
-                                                     const point_solve_detail::Limits& limits) {
+CAGELAB_INLINE Status maximum_likelihood_coordinates_limited(const Eigen::MatrixXd& V, const Mesh& cage,
+                                                             Eigen::MatrixXd& W, const Progress& progress, int threads,
+                                                             PointSolveReport* report,
+                                                             const point_solve_detail::Limits& limits);
+
+}  // namespace mlc_detail
+
+/// Maximum likelihood coordinates W (#V×#C, column-major, rows sum to 1, non-negative) of the points V
+/// (#V×3) with respect to the closed, outward-oriented triangle cage (cage.V #C×3, cage.F #CF×3), on
+/// `threads` threads (0 = all). Points on and outside the cage, and points whose solve does not
+/// converge, get the values described at the top of this file; the Status warns about the latter two,
+/// and `report` (if given) counts the Newton iterations and lists the points that did not converge.
+/// Fails on empty, non-finite or out-of-range input, or when `progress` cancels; W is then left
+/// untouched.
+CAGELAB_INLINE Status maximum_likelihood_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
+                                                     const Progress& progress = {}, int threads = 0,
+                                                     PointSolveReport* report = nullptr);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_MAX_LIKELIHOOD)
+
+CAGELAB_INLINE Status mlc_detail::maximum_likelihood_coordinates_limited(const Eigen::MatrixXd& V, const Mesh& cage,
+                                                                         Eigen::MatrixXd& W, const Progress& progress,
+                                                                         int threads, PointSolveReport* report,
+                                                                         const point_solve_detail::Limits& limits) {
   constexpr const char* name = "maximum likelihood coordinates";
   Status s = point_solve_detail::check_input(name, V, cage);
   if (!s) return s;
@@ -200,20 +224,12 @@ inline Status maximum_likelihood_coordinates_limited(const Eigen::MatrixXd& V, c
           point_solve_detail::LaneOutcome& o) { solve_group(mc, frame, limits, px, py, pz, m, out, ld, scratch, o); });
 }
 
-}  // namespace mlc_detail
-
-/// Maximum likelihood coordinates W (#V×#C, column-major, rows sum to 1, non-negative) of the points V
-/// (#V×3) with respect to the closed, outward-oriented triangle cage (cage.V #C×3, cage.F #CF×3), on
-/// `threads` threads (0 = all). Points on and outside the cage, and points whose solve does not
-/// converge, get the values described at the top of this file; the Status warns about the latter two,
-/// and `report` (if given) counts the Newton iterations and lists the points that did not converge.
-/// Fails on empty, non-finite or out-of-range input, or when `progress` cancels; W is then left
-/// untouched.
-inline Status maximum_likelihood_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
-                                             const Progress& progress = {}, int threads = 0,
-                                             PointSolveReport* report = nullptr) {
+CAGELAB_INLINE Status maximum_likelihood_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
+                                                     const Progress& progress, int threads, PointSolveReport* report) {
   return mlc_detail::maximum_likelihood_coordinates_limited(V, cage, W, progress, threads, report,
                                                             point_solve_detail::Limits{});
 }
+
+#endif  // CAGELAB_COMPILE_MAX_LIKELIHOOD
 
 }  // namespace cagelab

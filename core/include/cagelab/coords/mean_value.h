@@ -28,6 +28,7 @@
 #include <limits>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../aligned_storage.h"
 #include "../mesh.h"
 #include "../progress.h"
@@ -471,8 +472,17 @@ inline void mean_value_points(const MeanValueCage& cage, const double* px, const
 /// Mean value coordinates W (#V×#C, column-major, rows sum to 1) of the points V (#V×3) with respect
 /// to the closed, outward-oriented triangle cage C (#C×3), CF (#CF×3), on `threads` threads (0 = all).
 /// Fails on empty input or when `progress` cancels; W is then left untouched.
-inline Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd& C, const Eigen::MatrixXi& CF,
-                                     Eigen::MatrixXd& W, const Progress& progress = {}, int threads = 0) {
+CAGELAB_INLINE Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd& C,
+                                             const Eigen::MatrixXi& CF, Eigen::MatrixXd& W,
+                                             const Progress& progress = {}, int threads = 0);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_MEAN_VALUE)
+
+CAGELAB_INLINE Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::MatrixXd& C,
+                                             const Eigen::MatrixXi& CF, Eigen::MatrixXd& W, const Progress& progress,
+                                             int threads) {
   if (V.rows() == 0 || V.cols() != 3) return Status::error("mean value coordinates: no character vertices");
   if (C.rows() == 0 || C.cols() != 3 || CF.rows() == 0 || CF.cols() != 3)
     return Status::error("mean value coordinates: empty cage");
@@ -498,5 +508,7 @@ inline Status mean_value_coordinates(const Eigen::MatrixXd& V, const Eigen::Matr
   W.swap(out);
   return Status::success();
 }
+
+#endif  // CAGELAB_COMPILE_MEAN_VALUE
 
 }  // namespace cagelab

@@ -46,6 +46,7 @@
 #include <utility>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../aligned_storage.h"
 #include "../mesh.h"
 #include "../progress.h"
@@ -746,8 +747,15 @@ inline std::string cage_error(const Mesh& cage) {
 /// Fails, leaving W untouched, on empty input, on non-finite positions, on indices out of range or quads
 /// that do not match F, on a degenerate quad (repeated corner, no area, or a folded bilinear patch: the
 /// message names the quad and its corners), and when `progress` cancels ("cancelled").
-inline Status quad_mean_value_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
-                                          const Progress& progress = {}, int threads = 0) {
+CAGELAB_INLINE Status quad_mean_value_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
+                                                  const Progress& progress = {}, int threads = 0);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_QUAD_MEAN_VALUE)
+
+CAGELAB_INLINE Status quad_mean_value_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
+                                                  const Progress& progress, int threads) {
   if (V.rows() == 0 || V.cols() != 3) return Status::error("quad mean value coordinates: no character vertices");
   if (cage.V.rows() == 0 || cage.V.cols() != 3 || cage.F.rows() == 0 || cage.F.cols() != 3)
     return Status::error("quad mean value coordinates: empty cage");
@@ -783,5 +791,7 @@ inline Status quad_mean_value_coordinates(const Eigen::MatrixXd& V, const Mesh& 
   W.swap(out);
   return Status::success();
 }
+
+#endif  // CAGELAB_COMPILE_QUAD_MEAN_VALUE
 
 }  // namespace cagelab

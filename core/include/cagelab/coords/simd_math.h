@@ -86,7 +86,7 @@ inline double atan2_first_quadrant(double y, double x) {
 inline double atan2(double y, double x) {
   const double ax = std::fabs(x), ay = std::fabs(y);
   // (0, 0) is read as (0, 1): angle 0, without dividing 0 by 0.
-  double a = atan2_first_quadrant(ay, (ax > 0) | (ay > 0) ? ax : 1.0);
+  double a = atan2_first_quadrant(ay, ((ax > 0) | (ay > 0)) ? ax : 1.0);
   a = x < 0 ? (3.14159265358979323846 + 1.2246467991473531772e-16) - a : a;  // π − a
   return std::copysign(a, y);
 }

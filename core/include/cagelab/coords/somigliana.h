@@ -59,6 +59,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../aligned_storage.h"
 #include "../closest_point.h"
 #include "../deformation_terms.h"
@@ -208,8 +209,10 @@ __attribute__((always_inline)) inline void triangle_terms(const TriangleFrame<T>
   // line nearest to the point, which does not cancel as the point approaches that edge.
   // (Quiet comparisons: an ordinary one that the compiler sinks into a branch may trap, and the branch
   // then stays, keeping the lanes scalar.)
-  const bool e0 = std::islessequal(rho2[0], rho2[1]) & std::islessequal(rho2[0], rho2[2]);
-  const bool e1 = std::isless(rho2[1], rho2[0]) & std::islessequal(rho2[1], rho2[2]);
+  const bool e0 =
+      static_cast<int>(std::islessequal(rho2[0], rho2[1])) & static_cast<int>(std::islessequal(rho2[0], rho2[2]));
+  const bool e1 =
+      static_cast<int>(std::isless(rho2[1], rho2[0])) & static_cast<int>(std::islessequal(rho2[1], rho2[2]));
   const T rs = e0 ? r[1] : (e1 ? r[2] : r[0]), re = e0 ? r[2] : (e1 ? r[0] : r[1]), ro = e0 ? r[0] : (e1 ? r[1] : r[2]);
   const T ss = e0 ? sa[0] : (e1 ? sa[1] : sa[2]), se = e0 ? sb[0] : (e1 ? sb[1] : sb[2]);
   const T rr = e0 ? rho2[0] : (e1 ? rho2[1] : rho2[2]), dk = e0 ? d[0] : (e1 ? d[1] : d[2]);
@@ -490,31 +493,8 @@ inline void somigliana_points(const SomiglianaCage& cage, const double* px, cons
 /// depend on ν or γ. Points outside the cage are reported as a warning (they use the continuation
 /// through the face that sees them). Fails on empty input or when `progress` cancels; W and Psi are then
 /// left untouched.
-inline Status somigliana_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
-                                     Eigen::MatrixXd& Psi, const Progress& progress = {}, int threads = 0) {
-  if (V.rows() == 0 || V.cols() != 3) return Status::error("Somigliana coordinates: no character vertices");
-  if (cage.V.rows() == 0 || cage.V.cols() != 3 || cage.F.rows() == 0 || cage.F.cols() != 3)
-    return Status::error("Somigliana coordinates: empty cage");
-  const SomiglianaCage sc(cage.V, cage.F);
-  const long nv = V.rows();
-  Eigen::MatrixXd w_out, p_out;
-  resize_uninitialized_huge(w_out, nv, somigliana_vertex_columns(cage));
-  resize_uninitialized_huge(p_out, nv, somigliana_face_columns(cage));
-  long outside = 0;
-  const bool done = for_green_like_points(
-      V, threads, progress, somigliana_points_scratch_size(sc.nc, sc.nf), outside,
-      [&](const double* x, const double* y, const double* z, long m, long row, double* buf, long& out, long& bnd) {
-        somigliana_points(sc, x, y, z, m, w_out.data() + row, p_out.data() + row, nv, buf, out, bnd);
-      });
-  if (!done) return Status::error("cancelled");
-  W.swap(w_out);
-  Psi.swap(p_out);
-  Status s = Status::success();
-  if (outside > 0)
-    s.warnings.push_back(
-        outside_warning(outside, nv, "Somigliana coordinates use the continuation through the face that sees them"));
-  return s;
-}
+CAGELAB_INLINE Status somigliana_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
+                                             Eigen::MatrixXd& Psi, const Progress& progress = {}, int threads = 0);
 
 namespace somigliana_detail {
 
@@ -546,8 +526,55 @@ inline double swept_volume(const Eigen::Vector3d r[3], const Eigen::Vector3d p[3
 /// normals and axes times σ_f / s. Only the fitted similarity (R, s) is global: with γ = 0, σ_f / s does
 /// not depend on the pose, so a drag changes K only in the moved vertices' rows. C_posed is #C×3 (same
 /// vertices as rest_cage); returns no terms when its shape does not match.
-inline std::vector<DeformationTerm> somigliana_deformation_terms(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed,
-                                                                 const SomiglianaParams& params) {
+CAGELAB_INLINE std::vector<DeformationTerm> somigliana_deformation_terms(const Mesh& rest_cage,
+                                                                         const Eigen::MatrixXd& C_posed,
+                                                                         const SomiglianaParams& params);
+
+/// The (Kw + Kp)×3 coefficients of a posed cage: deformed = [W Psi] · somigliana_coefficients(rest_cage,
+/// C_posed, params), with W, Psi from somigliana_coordinates for rest_cage and C_posed #C×3 (same
+/// vertices as rest_cage): the terms of somigliana_deformation_terms added up. Implements the global
+/// variant described at the top of the file. Returns an empty (0×3) matrix when C_posed's shape does
+/// not match the cage.
+inline Eigen::MatrixXd somigliana_coefficients(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed,
+                                               const SomiglianaParams& params) {
+  const std::vector<DeformationTerm> terms = somigliana_deformation_terms(rest_cage, C_posed, params);
+  if (terms.empty()) return Eigen::MatrixXd(0, 3);
+  return expand_coefficients(terms, somigliana_vertex_columns(rest_cage) + somigliana_face_columns(rest_cage));
+}
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_SOMIGLIANA)
+
+CAGELAB_INLINE Status somigliana_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& W,
+                                             Eigen::MatrixXd& Psi, const Progress& progress, int threads) {
+  if (V.rows() == 0 || V.cols() != 3) return Status::error("Somigliana coordinates: no character vertices");
+  if (cage.V.rows() == 0 || cage.V.cols() != 3 || cage.F.rows() == 0 || cage.F.cols() != 3)
+    return Status::error("Somigliana coordinates: empty cage");
+  const SomiglianaCage sc(cage.V, cage.F);
+  const long nv = V.rows();
+  Eigen::MatrixXd w_out, p_out;
+  resize_uninitialized_huge(w_out, nv, somigliana_vertex_columns(cage));
+  resize_uninitialized_huge(p_out, nv, somigliana_face_columns(cage));
+  long outside = 0;
+  const bool done = for_green_like_points(
+      V, threads, progress, somigliana_points_scratch_size(sc.nc, sc.nf), outside,
+      [&](const double* x, const double* y, const double* z, long m, long row, double* buf, long& out, long& bnd) {
+        somigliana_points(sc, x, y, z, m, w_out.data() + row, p_out.data() + row, nv, buf, out, bnd);
+      });
+  if (!done) return Status::error("cancelled");
+  W.swap(w_out);
+  Psi.swap(p_out);
+  Status s = Status::success();
+  if (outside > 0)
+    s.warnings.push_back(
+        outside_warning(outside, nv, "Somigliana coordinates use the continuation through the face that sees them"));
+  return s;
+}
+
+CAGELAB_INLINE std::vector<DeformationTerm> somigliana_deformation_terms(const Mesh& rest_cage,
+                                                                         const Eigen::MatrixXd& C_posed,
+                                                                         const SomiglianaParams& params) {
   using namespace somigliana_detail;
   const long nc = rest_cage.V.rows(), nf = rest_cage.F.rows();
   if (C_posed.rows() != nc || C_posed.cols() != 3 || nc == 0) return {};
@@ -639,16 +666,6 @@ inline std::vector<DeformationTerm> somigliana_deformation_terms(const Mesh& res
   return terms;
 }
 
-/// The (Kw + Kp)×3 coefficients of a posed cage: deformed = [W Psi] · somigliana_coefficients(rest_cage,
-/// C_posed, params), with W, Psi from somigliana_coordinates for rest_cage and C_posed #C×3 (same
-/// vertices as rest_cage): the terms of somigliana_deformation_terms added up. Implements the global
-/// variant described at the top of the file. Returns an empty (0×3) matrix when C_posed's shape does
-/// not match the cage.
-inline Eigen::MatrixXd somigliana_coefficients(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed,
-                                               const SomiglianaParams& params) {
-  const std::vector<DeformationTerm> terms = somigliana_deformation_terms(rest_cage, C_posed, params);
-  if (terms.empty()) return Eigen::MatrixXd(0, 3);
-  return expand_coefficients(terms, somigliana_vertex_columns(rest_cage) + somigliana_face_columns(rest_cage));
-}
+#endif  // CAGELAB_COMPILE_SOMIGLIANA
 
 }  // namespace cagelab

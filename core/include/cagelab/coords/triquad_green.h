@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../aligned_storage.h"
 #include "../closest_point.h"
 #include "../mesh.h"
@@ -572,8 +573,21 @@ inline void triquad_points(const TriquadGreenCage& cage, const double* px, const
 /// quads `cage`, on `threads` threads (0 = all). A cage without quads gets green_coordinates(V, cage.V,
 /// cage.F) exactly. Points outside the cage are reported as a warning (they use the exterior extension).
 /// Fails on empty input, a degenerate quad, or when `progress` cancels; Phi and Psi are then untouched.
-inline Status triquad_green_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& Phi,
-                                        Eigen::MatrixXd& Psi, const Progress& progress = {}, int threads = 0) {
+CAGELAB_INLINE Status triquad_green_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& Phi,
+                                                Eigen::MatrixXd& Psi, const Progress& progress = {}, int threads = 0);
+
+/// K×3 coefficients of the face columns for the posed cage C_posed (#C×3, same faces as rest_cage):
+/// deformed = Phi · C_posed + Psi · triquad_green_face_coefficients(rest_cage, C_posed). A triangle's row
+/// is green_face_terms' (posed unit normal × stretch); quad corner k's row is τ_k N'_k (see the top of
+/// this file). At rest: the triangles' unit normals and the quads' corner normals.
+CAGELAB_INLINE Eigen::MatrixXd triquad_green_face_coefficients(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_TRIQUAD_GREEN)
+
+CAGELAB_INLINE Status triquad_green_coordinates(const Eigen::MatrixXd& V, const Mesh& cage, Eigen::MatrixXd& Phi,
+                                                Eigen::MatrixXd& Psi, const Progress& progress, int threads) {
   if (V.rows() == 0 || V.cols() != 3) return Status::error("triquad Green coordinates: no character vertices");
   if (cage.V.rows() == 0 || cage.V.cols() != 3 || cage.F.rows() == 0 || cage.F.cols() != 3)
     return Status::error("triquad Green coordinates: empty cage");
@@ -601,11 +615,7 @@ inline Status triquad_green_coordinates(const Eigen::MatrixXd& V, const Mesh& ca
   return s;
 }
 
-/// K×3 coefficients of the face columns for the posed cage C_posed (#C×3, same faces as rest_cage):
-/// deformed = Phi · C_posed + Psi · triquad_green_face_coefficients(rest_cage, C_posed). A triangle's row
-/// is green_face_terms' (posed unit normal × stretch); quad corner k's row is τ_k N'_k (see the top of
-/// this file). At rest: the triangles' unit normals and the quads' corner normals.
-inline Eigen::MatrixXd triquad_green_face_coefficients(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed) {
+CAGELAB_INLINE Eigen::MatrixXd triquad_green_face_coefficients(const Mesh& rest_cage, const Eigen::MatrixXd& C_posed) {
   const std::vector<PolygonFace> faces = polygon_faces(rest_cage);
   Eigen::MatrixXd S(triquad_green_face_columns(rest_cage), 3);
   Eigen::MatrixXi FT(rest_cage.F.rows() - rest_cage.Q.rows() * 2, 3);
@@ -645,5 +655,7 @@ inline Eigen::MatrixXd triquad_green_face_coefficients(const Mesh& rest_cage, co
   }
   return S;
 }
+
+#endif  // CAGELAB_COMPILE_TRIQUAD_GREEN
 
 }  // namespace cagelab

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../status.h"
 
 namespace cagelab {
@@ -103,7 +104,16 @@ inline std::string errno_text(int e) { return e ? std::string(std::strerror(e)) 
 /// folder and returns false to abort (the stream state is checked too). Returns an error naming the
 /// path when the temporary cannot be created, the writer fails or throws, the disk is full, or the
 /// rename fails; the old file, if any, is then unchanged and no temporary is left behind.
-inline Status write_file_atomically(const std::string& path, const std::function<bool(std::ostream&)>& write) {
+CAGELAB_INLINE Status write_file_atomically(const std::string& path, const std::function<bool(std::ostream&)>& write);
+
+/// Writes `bytes` to `path` atomically (see above).
+CAGELAB_INLINE Status write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_ATOMIC_WRITE)
+
+CAGELAB_INLINE Status write_file_atomically(const std::string& path, const std::function<bool(std::ostream&)>& write) {
   namespace fs = std::filesystem;
   if (path.empty()) return Status::error("cannot write: empty file name");
   std::error_code ec;
@@ -184,12 +194,13 @@ inline Status write_file_atomically(const std::string& path, const std::function
   return Status::success();
 }
 
-/// Writes `bytes` to `path` atomically (see above).
-inline Status write_file_atomically(const std::string& path, const std::string& bytes) {
+CAGELAB_INLINE Status write_file_atomically(const std::string& path, const std::string& bytes) {
   return write_file_atomically(path, [&](std::ostream& os) {
     os.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     return bool(os);
   });
 }
+
+#endif  // CAGELAB_COMPILE_ATOMIC_WRITE
 
 }  // namespace cagelab

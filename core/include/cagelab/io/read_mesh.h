@@ -7,6 +7,7 @@
 /// Polygons are split into triangles (fan from the first corner) and `Mesh::triangulated` says so.
 #include <string>
 
+#include "../precompiled.h"
 #include "../mesh.h"
 #include "../status.h"
 #include "read_obj.h"
@@ -24,7 +25,13 @@ inline bool is_mesh_file(const std::string& path) {
 
 /// Reads `path` into `out` (V #V×3, F #F×3, zero-based). Fails, leaving `out` unchanged, for a
 /// missing file, a directory, an unreadable file, an unknown extension or any error in the data.
-inline Status read_mesh(const std::string& path, Mesh& out) {
+CAGELAB_INLINE Status read_mesh(const std::string& path, Mesh& out);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_READ_MESH)
+
+CAGELAB_INLINE Status read_mesh(const std::string& path, Mesh& out) {
   Status s = io_detail::check_readable_file(path);
   if (!s) return s;
   const std::string ext = io_detail::lower_extension(path);
@@ -33,5 +40,7 @@ inline Status read_mesh(const std::string& path, Mesh& out) {
   if (ext == ".ply") return read_ply(path, out);
   return Status::error(path + ": unknown mesh format '" + ext + "' (expected .obj, .off or .ply)");
 }
+
+#endif  // CAGELAB_COMPILE_READ_MESH
 
 }  // namespace cagelab

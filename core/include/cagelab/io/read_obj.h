@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../mesh.h"
 #include "../status.h"
 #include "polygon_faces.h"
@@ -146,7 +147,23 @@ inline void parse_obj_chunk(ObjChunk& c, const std::string& name, Eigen::MatrixX
 /// hardware thread at line starts (after a \n); the chunks are counted, then parsed, in parallel, and
 /// the first error in file order is reported, as a single pass would.
 /// `pieces` > 0 cuts the text into that many chunks whatever its size (for tests).
-inline Status parse_obj_text(std::string_view text, const std::string& name, Mesh& out, size_t pieces = 0) {
+CAGELAB_INLINE Status parse_obj_text(std::string_view text, const std::string& name, Mesh& out, size_t pieces = 0);
+
+}  // namespace io_detail
+
+/// Reads an OBJ from a stream; `name` (usually the file name) prefixes every message.
+/// On failure `out` is left unchanged.
+CAGELAB_INLINE Status read_obj(std::istream& in, const std::string& name, Mesh& out);
+
+/// Reads an OBJ file. On failure `out` is left unchanged and the message names the path (and line).
+CAGELAB_INLINE Status read_obj(const std::string& path, Mesh& out);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_READ_OBJ)
+
+CAGELAB_INLINE Status io_detail::parse_obj_text(std::string_view text, const std::string& name, Mesh& out,
+                                                size_t pieces) {
   constexpr size_t kChunkBytes = size_t(8) << 20;  // below this a thread costs more than it saves
   const size_t hw = std::max(1u, std::thread::hardware_concurrency());
   if (pieces == 0) pieces = std::clamp<size_t>(text.size() / kChunkBytes, 1, hw);
@@ -187,20 +204,17 @@ inline Status parse_obj_text(std::string_view text, const std::string& name, Mes
   return finish_mesh(name, std::move(V), faces, out);
 }
 
-}  // namespace io_detail
-
-/// Reads an OBJ from a stream; `name` (usually the file name) prefixes every message.
-/// On failure `out` is left unchanged.
-inline Status read_obj(std::istream& in, const std::string& name, Mesh& out) {
+CAGELAB_INLINE Status read_obj(std::istream& in, const std::string& name, Mesh& out) {
   return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) {
     return io_detail::parse_obj_text(t, n, m);
   });
 }
 
-/// Reads an OBJ file. On failure `out` is left unchanged and the message names the path (and line).
-inline Status read_obj(const std::string& path, Mesh& out) {
+CAGELAB_INLINE Status read_obj(const std::string& path, Mesh& out) {
   return io_detail::parse_file(
       path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_obj_text(t, n, m); });
 }
+
+#endif  // CAGELAB_COMPILE_READ_OBJ
 
 }  // namespace cagelab

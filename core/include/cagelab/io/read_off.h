@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../mesh.h"
 #include "../status.h"
 #include "polygon_faces.h"
@@ -35,7 +36,21 @@ inline bool next_content_line(LineCursor& cur, std::string_view& line) {
   return false;
 }
 
-inline Status parse_off_text(std::string_view text, const std::string& name, Mesh& out) {
+CAGELAB_INLINE Status parse_off_text(std::string_view text, const std::string& name, Mesh& out);
+
+}  // namespace io_detail
+
+/// Reads an OFF from a stream; `name` prefixes every message. On failure `out` is left unchanged.
+CAGELAB_INLINE Status read_off(std::istream& in, const std::string& name, Mesh& out);
+
+/// Reads an OFF file. On failure `out` is left unchanged and the message names the path and line.
+CAGELAB_INLINE Status read_off(const std::string& path, Mesh& out);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_READ_OFF)
+
+CAGELAB_INLINE Status io_detail::parse_off_text(std::string_view text, const std::string& name, Mesh& out) {
   LineCursor cur(text);
   std::string_view line;
   if (!next_content_line(cur, line)) return Status::error(name + ": empty file");
@@ -136,19 +151,17 @@ inline Status parse_off_text(std::string_view text, const std::string& name, Mes
   return finish_mesh(name, std::move(V), faces, out);
 }
 
-}  // namespace io_detail
-
-/// Reads an OFF from a stream; `name` prefixes every message. On failure `out` is left unchanged.
-inline Status read_off(std::istream& in, const std::string& name, Mesh& out) {
+CAGELAB_INLINE Status read_off(std::istream& in, const std::string& name, Mesh& out) {
   return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) {
     return io_detail::parse_off_text(t, n, m);
   });
 }
 
-/// Reads an OFF file. On failure `out` is left unchanged and the message names the path and line.
-inline Status read_off(const std::string& path, Mesh& out) {
+CAGELAB_INLINE Status read_off(const std::string& path, Mesh& out) {
   return io_detail::parse_file(
       path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_off_text(t, n, m); });
 }
+
+#endif  // CAGELAB_COMPILE_READ_OFF
 
 }  // namespace cagelab

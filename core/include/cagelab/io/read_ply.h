@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../precompiled.h"
 #include "../mesh.h"
 #include "../status.h"
 #include "polygon_faces.h"
@@ -179,86 +180,7 @@ struct PlyHeader {
 };
 
 /// Reads the header of `data` (up to end_header).
-inline Status parse_ply_header(std::string_view data, const std::string& name, PlyHeader& h) {
-  LineCursor cur(data);
-  std::string_view line;
-  {
-    std::string_view magic;
-    const bool got = cur.next(line);
-    Tokens t(line);  // tolerate trailing blanks after the magic word
-    if (!got || !t.next(magic) || magic != "ply" || !t.at_end())
-      return Status::error_at(name, 1, "not a PLY file (missing 'ply' magic)");
-  }
-  PlyFormat& format = h.format;
-  bool have_format = false, have_end = false;
-  std::vector<PlyElement>& elements = h.elements;
-  while (cur.next(line)) {
-    Tokens t(line);
-    std::string_view key;
-    if (!t.next(key)) continue;
-    if (key == "comment" || key == "obj_info") continue;
-    if (key == "end_header") {
-      have_end = true;
-      break;
-    }
-    if (key == "format") {
-      std::string_view f, ver;
-      t.next(f);
-      t.next(ver);
-      if (f == "ascii")
-        format = PlyFormat::Ascii;
-      else if (f == "binary_little_endian")
-        format = PlyFormat::BinaryLE;
-      else if (f == "binary_big_endian")
-        format = PlyFormat::BinaryBE;
-      else
-        return Status::error_at(name, cur.line(), "unknown PLY format " + quote_token(f));
-      have_format = true;
-    } else if (key == "element") {
-      std::string_view en, cnt;
-      PlyElement e;
-      if (!t.next(en) || !t.next(cnt) || !parse_long(cnt, e.count) || e.count < 0)
-        return Status::error_at(name, cur.line(), "malformed element line");
-      e.name = std::string(en);
-      e.line = cur.line();
-      elements.push_back(std::move(e));
-    } else if (key == "property") {
-      if (elements.empty()) return Status::error_at(name, cur.line(), "property before any element");
-      PlyProperty p;
-      std::string_view a, b, c, d;
-      if (!t.next(a)) return Status::error_at(name, cur.line(), "malformed property line");
-      if (a == "list") {
-        if (!t.next(b) || !t.next(c) || !t.next(d))
-          return Status::error_at(name, cur.line(), "malformed list property");
-        p.is_list = true;
-        p.count_type = ply_type(b);
-        p.type = ply_type(c);
-        p.name = std::string(d);
-        if (!ply_is_integer(p.count_type))
-          return Status::error_at(name, cur.line(), "list count type " + quote_token(b) + " is not an integer type");
-        if (p.type == PlyType::Invalid) return Status::error_at(name, cur.line(), "unknown type " + quote_token(c));
-      } else {
-        if (!t.next(b)) return Status::error_at(name, cur.line(), "malformed property line");
-        p.type = ply_type(a);
-        p.name = std::string(b);
-        if (p.type == PlyType::Invalid) return Status::error_at(name, cur.line(), "unknown type " + quote_token(a));
-      }
-      elements.back().props.push_back(std::move(p));
-    } else {
-      return Status::error_at(name, cur.line(), "unexpected header line " + quote_token(key));
-    }
-  }
-  if (!have_end) return Status::error(name + ": missing end_header");
-  if (!have_format) return Status::error(name + ": missing format line");
-  // Items without properties take no bytes: a huge count of them would only spin the readers.
-  for (const PlyElement& e : elements)
-    if (e.count > 0 && e.props.empty())
-      return Status::error_at(name, e.line,
-                              "element '" + e.name + "' has " + std::to_string(e.count) + " items but no properties");
-  h.data_start = cur.offset();
-  h.data_line = cur.line() + 1;
-  return Status::success();
-}
+CAGELAB_INLINE Status parse_ply_header(std::string_view data, const std::string& name, PlyHeader& h);
 
 /// Finds the vertex and face elements and their x, y, z and vertex_indices properties.
 inline Status locate_ply_fields(const PlyHeader& h, const std::string& name, PlyFields& f) {
@@ -437,7 +359,103 @@ inline Status read_ply_binary(std::string_view data, const std::string& name, co
   return Status::success();
 }
 
-inline Status parse_ply_data(std::string_view data, const std::string& name, Mesh& out) {
+CAGELAB_INLINE Status parse_ply_data(std::string_view data, const std::string& name, Mesh& out);
+
+}  // namespace io_detail
+
+/// Reads a PLY from a stream; `name` prefixes every message. On failure `out` is left unchanged.
+CAGELAB_INLINE Status read_ply(std::istream& in, const std::string& name, Mesh& out);
+
+/// Reads a PLY file. On failure `out` is left unchanged and the message names the path and the line
+/// (ascii) or element and byte offset (binary).
+CAGELAB_INLINE Status read_ply(const std::string& path, Mesh& out);
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_READ_PLY)
+
+CAGELAB_INLINE Status io_detail::parse_ply_header(std::string_view data, const std::string& name, PlyHeader& h) {
+  LineCursor cur(data);
+  std::string_view line;
+  {
+    std::string_view magic;
+    const bool got = cur.next(line);
+    Tokens t(line);  // tolerate trailing blanks after the magic word
+    if (!got || !t.next(magic) || magic != "ply" || !t.at_end())
+      return Status::error_at(name, 1, "not a PLY file (missing 'ply' magic)");
+  }
+  PlyFormat& format = h.format;
+  bool have_format = false, have_end = false;
+  std::vector<PlyElement>& elements = h.elements;
+  while (cur.next(line)) {
+    Tokens t(line);
+    std::string_view key;
+    if (!t.next(key)) continue;
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "end_header") {
+      have_end = true;
+      break;
+    }
+    if (key == "format") {
+      std::string_view f, ver;
+      t.next(f);
+      t.next(ver);
+      if (f == "ascii")
+        format = PlyFormat::Ascii;
+      else if (f == "binary_little_endian")
+        format = PlyFormat::BinaryLE;
+      else if (f == "binary_big_endian")
+        format = PlyFormat::BinaryBE;
+      else
+        return Status::error_at(name, cur.line(), "unknown PLY format " + quote_token(f));
+      have_format = true;
+    } else if (key == "element") {
+      std::string_view en, cnt;
+      PlyElement e;
+      if (!t.next(en) || !t.next(cnt) || !parse_long(cnt, e.count) || e.count < 0)
+        return Status::error_at(name, cur.line(), "malformed element line");
+      e.name = std::string(en);
+      e.line = cur.line();
+      elements.push_back(std::move(e));
+    } else if (key == "property") {
+      if (elements.empty()) return Status::error_at(name, cur.line(), "property before any element");
+      PlyProperty p;
+      std::string_view a, b, c, d;
+      if (!t.next(a)) return Status::error_at(name, cur.line(), "malformed property line");
+      if (a == "list") {
+        if (!t.next(b) || !t.next(c) || !t.next(d))
+          return Status::error_at(name, cur.line(), "malformed list property");
+        p.is_list = true;
+        p.count_type = ply_type(b);
+        p.type = ply_type(c);
+        p.name = std::string(d);
+        if (!ply_is_integer(p.count_type))
+          return Status::error_at(name, cur.line(), "list count type " + quote_token(b) + " is not an integer type");
+        if (p.type == PlyType::Invalid) return Status::error_at(name, cur.line(), "unknown type " + quote_token(c));
+      } else {
+        if (!t.next(b)) return Status::error_at(name, cur.line(), "malformed property line");
+        p.type = ply_type(a);
+        p.name = std::string(b);
+        if (p.type == PlyType::Invalid) return Status::error_at(name, cur.line(), "unknown type " + quote_token(a));
+      }
+      elements.back().props.push_back(std::move(p));
+    } else {
+      return Status::error_at(name, cur.line(), "unexpected header line " + quote_token(key));
+    }
+  }
+  if (!have_end) return Status::error(name + ": missing end_header");
+  if (!have_format) return Status::error(name + ": missing format line");
+  // Items without properties take no bytes: a huge count of them would only spin the readers.
+  for (const PlyElement& e : elements)
+    if (e.count > 0 && e.props.empty())
+      return Status::error_at(name, e.line,
+                              "element '" + e.name + "' has " + std::to_string(e.count) + " items but no properties");
+  h.data_start = cur.offset();
+  h.data_line = cur.line() + 1;
+  return Status::success();
+}
+
+CAGELAB_INLINE Status io_detail::parse_ply_data(std::string_view data, const std::string& name, Mesh& out) {
   PlyHeader h;
   Status s = parse_ply_header(data, name, h);
   if (!s) return s;
@@ -453,20 +471,17 @@ inline Status parse_ply_data(std::string_view data, const std::string& name, Mes
   return finish_mesh(name, std::move(m.V), m.faces, out);
 }
 
-}  // namespace io_detail
-
-/// Reads a PLY from a stream; `name` prefixes every message. On failure `out` is left unchanged.
-inline Status read_ply(std::istream& in, const std::string& name, Mesh& out) {
+CAGELAB_INLINE Status read_ply(std::istream& in, const std::string& name, Mesh& out) {
   return io_detail::parse_stream(in, name, out, [](std::string_view t, const std::string& n, Mesh& m) {
     return io_detail::parse_ply_data(t, n, m);
   });
 }
 
-/// Reads a PLY file. On failure `out` is left unchanged and the message names the path and the line
-/// (ascii) or element and byte offset (binary).
-inline Status read_ply(const std::string& path, Mesh& out) {
+CAGELAB_INLINE Status read_ply(const std::string& path, Mesh& out) {
   return io_detail::parse_file(
       path, out, [](std::string_view t, const std::string& n, Mesh& m) { return io_detail::parse_ply_data(t, n, m); });
 }
+
+#endif  // CAGELAB_COMPILE_READ_PLY
 
 }  // namespace cagelab

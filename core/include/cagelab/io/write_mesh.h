@@ -12,6 +12,7 @@
 #include <ostream>
 #include <string>
 
+#include "../precompiled.h"
 #include "../mesh.h"
 #include "../status.h"
 #include "atomic_write.h"
@@ -132,7 +133,32 @@ inline bool write_ply_stream(std::ostream& os, const Mesh& m, bool binary) {
 }  // namespace io_detail
 
 /// Writes `m` to a stream in the given format (no atomicity: the caller owns the stream).
-inline Status write_mesh(std::ostream& os, const std::string& name, const Mesh& m, MeshFormat format) {
+CAGELAB_INLINE Status write_mesh(std::ostream& os, const std::string& name, const Mesh& m, MeshFormat format);
+
+/// The format write_mesh picks for `path`; false for an unknown extension.
+inline bool mesh_format_for(const std::string& path, const WriteOptions& opt, MeshFormat& out) {
+  const std::string ext = io_detail::lower_extension(path);
+  if (ext == ".obj")
+    out = MeshFormat::Obj;
+  else if (ext == ".off")
+    out = MeshFormat::Off;
+  else if (ext == ".ply")
+    out = opt.binary_ply ? MeshFormat::PlyBinary : MeshFormat::PlyAscii;
+  else
+    return false;
+  return true;
+}
+
+/// Writes `m` (V #V×3, F #F×3) to `path`, the format from the extension (.obj .off .ply, any case),
+/// atomically. Fails, naming the path, for an unknown extension, out-of-range indices, non-finite
+/// coordinates or any file-system error; an existing file is then left unchanged.
+CAGELAB_INLINE Status write_mesh(const std::string& path, const Mesh& m, const WriteOptions& opt = {});
+
+// Definitions: here in the header-only core, compiled once by core/precompiled/ when
+// CAGELAB_PRECOMPILED (precompiled.h).
+#if !defined(CAGELAB_PRECOMPILED) || defined(CAGELAB_COMPILE_WRITE_MESH)
+
+CAGELAB_INLINE Status write_mesh(std::ostream& os, const std::string& name, const Mesh& m, MeshFormat format) {
   Status s = io_detail::check_writable_mesh(name, m);
   if (!s) return s;
   bool ok = false;
@@ -153,24 +179,7 @@ inline Status write_mesh(std::ostream& os, const std::string& name, const Mesh& 
   return ok ? Status::success() : Status::error(name + ": write error");
 }
 
-/// The format write_mesh picks for `path`; false for an unknown extension.
-inline bool mesh_format_for(const std::string& path, const WriteOptions& opt, MeshFormat& out) {
-  const std::string ext = io_detail::lower_extension(path);
-  if (ext == ".obj")
-    out = MeshFormat::Obj;
-  else if (ext == ".off")
-    out = MeshFormat::Off;
-  else if (ext == ".ply")
-    out = opt.binary_ply ? MeshFormat::PlyBinary : MeshFormat::PlyAscii;
-  else
-    return false;
-  return true;
-}
-
-/// Writes `m` (V #V×3, F #F×3) to `path`, the format from the extension (.obj .off .ply, any case),
-/// atomically. Fails, naming the path, for an unknown extension, out-of-range indices, non-finite
-/// coordinates or any file-system error; an existing file is then left unchanged.
-inline Status write_mesh(const std::string& path, const Mesh& m, const WriteOptions& opt = {}) {
+CAGELAB_INLINE Status write_mesh(const std::string& path, const Mesh& m, const WriteOptions& opt) {
   MeshFormat format;
   if (!mesh_format_for(path, opt, format))
     return Status::error(path + ": unknown mesh format '" + io_detail::lower_extension(path) +
@@ -179,5 +188,7 @@ inline Status write_mesh(const std::string& path, const Mesh& m, const WriteOpti
   if (!s) return s;
   return write_file_atomically(path, [&](std::ostream& os) { return write_mesh(os, path, m, format).ok; });
 }
+
+#endif  // CAGELAB_COMPILE_WRITE_MESH
 
 }  // namespace cagelab
