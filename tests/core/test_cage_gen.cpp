@@ -251,9 +251,9 @@ void gen_require_valid(const Mesh& character, long target, const std::string& na
 
 }  // namespace
 
-TEST_CASE("generate_cage: a sphere, a torus, two components, an open mesh", "[cage_gen]") {
+// (The torus: below, with its hole.)
+TEST_CASE("generate_cage: a sphere, two components, an open mesh", "[cage_gen]") {
   gen_require_valid(cagelab_test::icosphere(4), 150, "sphere");
-  gen_require_valid(gen_torus(96, 32), 150, "torus");
   gen_require_valid(gen_soup({gen_transformed(cagelab_test::icosphere(3), {1, 1, 1}, {-1.6, 0, 0}),
                               gen_transformed(cagelab_test::icosphere(3), {0.6, 0.6, 0.6}, {1.6, 0.3, 0})}),
                     150, "two spheres");

@@ -24,7 +24,8 @@ double lbc_rest_error(const Eigen::MatrixXd& W, const Mesh& cage, const Eigen::M
 
 }  // namespace
 
-TEST_CASE("lbc: non-negative, a partition of unity, linear reproduction improving with the grid", "[coords]") {
+// [heavy]: under the sanitizers the weighting schemes' case below covers the same properties at one grid.
+TEST_CASE("lbc: non-negative, a partition of unity, linear reproduction improving with the grid", "[coords][heavy]") {
   const Mesh cage = cagelab_test::icosphere(1);
   const Eigen::MatrixXd V = cagelab_test::points_inside(cage, 150, 5);
   double previous = 1e9;
