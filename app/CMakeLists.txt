@@ -8,10 +8,10 @@ target_link_libraries(cagelab_app PUBLIC cagelab::core_precompiled cagelab_rende
                                          nlohmann_json::nlohmann_json)
 target_compile_definitions(cagelab_app PUBLIC CAGELAB_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets"
                                               CAGELAB_VERSION="${PROJECT_VERSION}")
-# The heavy headers most of its files include, parsed once; and its files compiled in groups of six
+# The heavy headers most of its files include, parsed once; and its files compiled in groups of ten
 # (a unity build), which parses each group's headers once too.
 target_precompile_headers(cagelab_app PRIVATE <Eigen/Dense> <nlohmann/json.hpp> <memory> <string> <vector>)
-set_target_properties(cagelab_app PROPERTIES UNITY_BUILD ${CAGELAB_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
+set_target_properties(cagelab_app PROPERTIES UNITY_BUILD ${CAGELAB_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 10)
 
 add_executable(cagelab main.cpp)
 target_link_libraries(cagelab PRIVATE cagelab_app)

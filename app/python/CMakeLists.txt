@@ -15,6 +15,8 @@ endif()
 pybind11_add_module(cagelab_python MODULE NO_EXTRAS module.cpp py_mesh.cpp py_binding.cpp py_animation.cpp
                     py_compare.cpp py_cage_gen.cpp)
 target_link_libraries(cagelab_python PRIVATE cagelab::core_precompiled)
+# Bindings only (the kernels come compiled from cagelab::core_precompiled): -O1 builds them sooner.
+target_compile_options(cagelab_python PRIVATE $<$<CONFIG:Release>:-O1>)
 target_include_directories(cagelab_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set_target_properties(cagelab_python PROPERTIES OUTPUT_NAME cagelab LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_compile_definitions(cagelab_python PRIVATE CAGELAB_VERSION="${PROJECT_VERSION}")
