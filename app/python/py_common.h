@@ -102,7 +102,7 @@ void add_compare_functions(py::module_& m);    // py_compare.cpp
 /// The Mesh argument of a function (a cagelab.Mesh), by reference; TypeError otherwise.
 const Mesh& mesh_argument(const py::handle& obj, const char* name);
 
-/// cagelab::bind (bind.h), compiled once in py_binding.cpp. Call without the GIL.
+/// cagelab::bind (bind.h; from the precompiled core). Call without the GIL.
 Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress,
                         const BindOptions& options);
 
