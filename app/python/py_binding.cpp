@@ -8,11 +8,6 @@
 
 namespace cagelab::python {
 
-Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress,
-                        const BindOptions& options) {
-  return cagelab::bind(character, cage, kind, out, progress, options);
-}
-
 CoordKind coord_kind_argument(const std::string& token) {
   CoordKind k = CoordKind::None;
   if (!parse_coord_kind(token, k) || k == CoordKind::None)
@@ -59,7 +54,7 @@ Binding bind_from_python(const py::object& character, const py::object& cage, co
   Status s;
   {
     py::gil_scoped_release release;
-    s = bind_coordinates(ch, cg, kind, out, p.progress(), options);
+    s = cagelab::bind(ch, cg, kind, out, p.progress(), options);
   }
   p.finish(s);
   return out;

@@ -102,10 +102,6 @@ void add_compare_functions(py::module_& m);    // py_compare.cpp
 /// The Mesh argument of a function (a cagelab.Mesh), by reference; TypeError otherwise.
 const Mesh& mesh_argument(const py::handle& obj, const char* name);
 
-/// cagelab::bind (bind.h; from the precompiled core). Call without the GIL.
-Status bind_coordinates(const Mesh& character, const Mesh& cage, CoordKind kind, Binding& out, const Progress& progress,
-                        const BindOptions& options);
-
 /// The kind of a `coords` argument (a token or alias of the table); ValueError listing the tokens.
 CoordKind coord_kind_argument(const std::string& token);
 /// The options of a bind: `threads` (>= 0) and the table's parameters given as keyword arguments

@@ -1,5 +1,6 @@
 // cagelab.compare: the numbers of `cagelab compare`, one dict per coordinate type.
 #include "app/python/py_common.h"
+#include "cagelab/bind.h"
 #include "cagelab/compare_coordinates.h"
 #include "cagelab/coord_types.h"
 
@@ -60,7 +61,7 @@ py::dict compare_from_python(const py::object& character, const py::object& cage
         ch, cg, kinds, pose.is_none() ? nullptr : &P,
         [&](CoordKind kind, Binding& b) {
           const double begin = static_cast<double>(step++) / n;
-          return bind_coordinates(ch, cg, kind, b, p.progress(begin, begin + 1.0 / n), options);
+          return cagelab::bind(ch, cg, kind, b, p.progress(begin, begin + 1.0 / n), options);
         },
         rows);
   }

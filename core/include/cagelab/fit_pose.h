@@ -155,8 +155,8 @@ class FitPoseSolver {
 /// the rest cage (locked vertices stay at rest), into C_posed (#C×3). Fails, leaving C_posed
 /// untouched, on an empty binding, no pins, a pin or lock index out of range or repeated, or a
 /// non-finite target.
-Status fit_pose(const Binding& binding, const std::vector<PosePin>& pins, const std::vector<int>& locks,
-                const FitPoseOptions& options, Eigen::MatrixXd& C_posed);
+CAGELAB_INLINE Status fit_pose(const Binding& binding, const std::vector<PosePin>& pins, const std::vector<int>& locks,
+                               const FitPoseOptions& options, Eigen::MatrixXd& C_posed);
 
 // --- implementation ---
 
@@ -202,13 +202,6 @@ inline void best_rigid_motion(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y
 }
 
 }  // namespace fit_pose_detail
-
-// The local step: one rotation per cage vertex (improved from R when it holds one per vertex, fitted
-// from scratch otherwise; written back), then b_i = Σ_j (R_i + R_j)/2 (c_i − c_j) w. With `energy`,
-// adds R(P) at those rotations.
-
-CAGELAB_INLINE Status fit_pose(const Binding& binding, const std::vector<PosePin>& pins, const std::vector<int>& locks,
-                               const FitPoseOptions& options, Eigen::MatrixXd& C_posed);
 
 // Definitions: here in the header-only core, compiled once by core/precompiled/ when
 // CAGELAB_PRECOMPILED (precompiled.h).
@@ -314,6 +307,9 @@ CAGELAB_INLINE Eigen::MatrixXd FitPoseSolver::pinned_positions(const Eigen::Matr
   return A_ * coefficients(P);
 }
 
+// The local step: one rotation per cage vertex (improved from R when it holds one per vertex, fitted
+// from scratch otherwise; written back), then b_i = Σ_j (R_i + R_j)/2 (c_i − c_j) w. With `energy`,
+// adds R(P) at those rotations.
 CAGELAB_INLINE Eigen::MatrixXd FitPoseSolver::prior_rhs(const Eigen::MatrixXd& P, Rotations& R, double* energy) const {
   const Eigen::MatrixXd& C = rest_.V;
   if (options_.prior == PosePrior::Laplacian) {
